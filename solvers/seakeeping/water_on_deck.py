@@ -373,3 +373,33 @@ def bulwark_openings(deck_edge_m: np.ndarray, bulwark, freeing_ports, cog_ship_m
         ports.append(Opening(np.array([fp.x_m, side * ye, ze + fp.sill_m]) - g, fp.length_m, fp.height_m, cd_port,
                              non_return))
     return tops, ports
+
+
+# ---------------------------------------------------------------------------- capacity
+
+
+def deck_capacity_m3(deck: DeckModel, rotation=None) -> float:
+    """Volume of water (m^3) the deck well holds before it spills: the water
+    over the deck panels up to the lowest bulwark-top point, the deck at rest
+    in calm water (``rotation`` None: upright, even keel; or a (3, 3)
+    body-to-seakeeping rotation for a heeled or trimmed deck).
+
+    The same quadrature as the engine's clipping of the volume at the spill
+    level: each panel holds its horizontal area times the depth of the spill
+    level over its centre (zero where the centre lies above it). It is exact
+    for plane panels wholly below the spill level (a flat well) and converges
+    with the deck panel size otherwise (a panel cut by the spill level counts
+    all or nothing about its centre). Independent of where G is: only the
+    deck relative to its own bulwark top matters.
+
+    This is what the deck can physically hold at rest; the Weibull V_m of
+    the water-volume maxima is an extrapolation and may exceed it
+    (:func:`solvers.seakeeping.statistics.record_statistics` flags that).
+    """
+    rot = np.eye(3) if rotation is None else np.asarray(rotation, dtype=float)
+    if rot.shape != (3, 3) or not np.all(np.isfinite(rot)):
+        raise InputError("rotation", "must be a finite (3, 3) rotation matrix")
+    origin = np.zeros(3)
+    centers, areas = deck.deck_state(origin, rot)
+    spill = deck.spill_level(origin, rot)
+    return float(np.sum(np.abs(areas[:, 2]) * np.maximum(spill - centers[:, 2], 0.0)))
