@@ -430,7 +430,9 @@ def run_campaign_realisation(campaign: Campaign, cell_index: int, realisation_in
     of the campaign's criteria; ``zr_m0_m2``, ``n_deck_wetting``,
     ``roll_m0_rad2``, ``n_roll_periods``, ``record_s``, ``water_maxima_m3``,
     ``capsized``, ``capsize_time_s``, ``stability_failure``,
-    ``stability_failure_time_s``, ...) plus ``cell_index``,
+    ``stability_failure_time_s``, ``deck_capacity_m3`` (m^3, the deck well at
+    rest up to the lowest bulwark top; None without a bulwark),
+    ``vm_exceeds_deck_capacity``, ...) plus ``cell_index``,
     ``realisation_index``, ``seed``, the cell's ``kg_m``, ``hs_m``, ``tz_s``,
     ``heading_deg`` and ``wall_s`` (s, model build included). Non-finite
     numbers become None. Deterministic: the same campaign, cell and index
@@ -439,7 +441,7 @@ def run_campaign_realisation(campaign: Campaign, cell_index: int, realisation_in
     :class:`~solvers.seakeeping.simulation.SimulationResult` (e.g. to keep a
     time history for plots); it does not change the record."""
     from ..stats.campaign import json_safe
-    from .run import run_realisation
+    from .run import model_deck_capacity_m3, run_realisation
     from .statistics import record_statistics
 
     cell = campaign.cell(cell_index)
@@ -453,7 +455,8 @@ def run_campaign_realisation(campaign: Campaign, cell_index: int, realisation_in
     if on_result is not None:
         on_result(result)
     crit = campaign.criteria
-    stats = record_statistics(result, discard_s=RAMP_S, exposure_s=crit["exposure_s"], risk=crit["risk"])
+    stats = record_statistics(result, discard_s=RAMP_S, exposure_s=crit["exposure_s"], risk=crit["risk"],
+                              deck_capacity_m3=model_deck_capacity_m3(model))
     rec = {"cell_index": cell.index, "realisation_index": int(realisation_index), "seed": seed,
            "kg_m": cell.kg_m, "hs_m": cell.hs_m, "tz_s": cell.tz_s, "heading_deg": cell.heading_deg, **stats}
     rec["simulated_s"] = float(result.t_s[-1])

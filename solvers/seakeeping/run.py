@@ -29,6 +29,15 @@ def check_sea_state(hs_m, tz_s) -> tuple[float, float]:
     return hs, tz
 
 
+def model_deck_capacity_m3(model) -> float | None:
+    """The deck capacity (m^3) of an engine model at rest, upright
+    (:func:`solvers.seakeeping.water_on_deck.deck_capacity_m3`), or None for
+    a model without a water-on-deck model (a hull with no bulwark)."""
+    from .water_on_deck import deck_capacity_m3
+
+    return None if getattr(model, "deck", None) is None else deck_capacity_m3(model.deck)
+
+
 def run_realisation(model, *, hs_m: float, tz_s: float, heading_rad: float, duration_s: float, seed,
                     dt_s: float = 0.05, ramp_s: float = 20.0, output_every: int = 1,
                     progress=None, n_components: int | None = None) -> tuple[object, dict]:
@@ -40,7 +49,8 @@ def run_realisation(model, *, hs_m: float, tz_s: float, heading_rad: float, dura
     The sea has random frequencies in its bands (it does not repeat) and
     ``n_components`` components, by default those of
     :func:`solvers.waves.realise` (200; :mod:`solvers.waves.realisation`
-    says why)."""
+    says why). The statistics carry the model's ``deck_capacity_m3`` and
+    ``vm_exceeds_deck_capacity`` (:func:`model_deck_capacity_m3`)."""
     from ..waves import ITTCSpectrum, realise
     from .simulation import simulate
     from .statistics import record_statistics
@@ -58,7 +68,7 @@ def run_realisation(model, *, hs_m: float, tz_s: float, heading_rad: float, dura
     result = simulate(model, sea, duration_s=dur, dt_s=dt_s, ramp_s=ramp_s, output_every=output_every,
                       progress=progress)
     wall = time.perf_counter() - t0
-    stats = record_statistics(result, discard_s=ramp_s)
+    stats = record_statistics(result, discard_s=ramp_s, deck_capacity_m3=model_deck_capacity_m3(model))
     stats["realtime_factor"] = float(result.t_s[-1] / wall) if wall > 0 else math.inf
     stats["n_wave_components"] = sea.n_components
     stats["hs_record_m"] = sea.hs_m

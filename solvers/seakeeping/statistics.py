@@ -14,7 +14,17 @@ discarding the wave ramp-in:
 * water on deck: the maxima of separate occurrences (runs with more than
   ``wet_threshold_m3`` on deck) as ``water_maxima_m3``, ``n_water_events``, the Weibull fit by least
   squares on grouped densities (the paper's) with eta, xi and V_m, and the
-  maximum-likelihood fit beside it as a check.
+  maximum-likelihood fit beside it as a check;
+* the deck's capacity ``deck_capacity_m3`` (m^3, the volume the deck well
+  holds at rest, upright, up to the lowest bulwark top:
+  :func:`solvers.seakeeping.water_on_deck.deck_capacity_m3`; None when the
+  caller gives none, e.g. a hull without a bulwark) and
+  ``vm_exceeds_deck_capacity``: True when V_m exceeds that capacity, False
+  when not, None when either is missing. V_m itself is kept as fitted, never
+  clipped: a least-squares Weibull fit with shape xi < 1 extrapolates to
+  volumes (thousands of m^3 for a 24-m fishing vessel whose well holds some
+  tens) that no deck can hold; the flag says that such a V_m is a statistic
+  of the fitted distribution, not a volume of water on the deck.
 
 A statistic that the record cannot support (no deck wetting, fewer than
 three water events for a two-parameter fit) is reported as None with the
@@ -26,16 +36,24 @@ import math
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, require_finite
 from ..stats import HOURS_3_S, count_exceedances, count_periods, event_maxima, ochi_extreme, weibull_extreme
-from ..stats.weibull import fit_weibull_ml
+from ..stats.weibull import capacity_note, fit_weibull_ml, vm_exceeds_capacity
 
 MIN_WEIBULL_EVENTS = 3
 
 
 def record_statistics(result, *, discard_s: float = 20.0, exposure_s: float = HOURS_3_S, risk: float = 0.01,
-                      wet_threshold_m3: float = 1e-3) -> dict:
-    """The statistics block of one run (SI units; see the module docstring)."""
+                      wet_threshold_m3: float = 1e-3, deck_capacity_m3: float | None = None) -> dict:
+    """The statistics block of one run (SI units; see the module docstring).
+
+    ``deck_capacity_m3``: the deck's capacity at rest (m^3, >= 0, finite) to
+    report and compare V_m with, or None (then ``vm_exceeds_deck_capacity``
+    is None)."""
+    if deck_capacity_m3 is not None:
+        deck_capacity_m3 = require_finite("deck_capacity_m3", deck_capacity_m3)
+        if deck_capacity_m3 < 0.0:
+            raise InputError("deck_capacity_m3", f"must be >= 0, got {deck_capacity_m3:g}")
     t = result.t_s
     keep = t >= discard_s
     if keep.sum() < 10:
@@ -89,6 +107,10 @@ def record_statistics(result, *, discard_s: float = 20.0, exposure_s: float = HO
             notes.append(f"water volume: Weibull fit not possible ({exc.rule})")
     else:
         notes.append(f"water volume: {maxima.size} occurrence(s), fewer than {MIN_WEIBULL_EVENTS} for a Weibull fit")
+    out["deck_capacity_m3"] = deck_capacity_m3
+    out["vm_exceeds_deck_capacity"] = vm_exceeds_capacity(out["vm_m3"], deck_capacity_m3)
+    if out["vm_exceeds_deck_capacity"]:
+        notes.append(f"water volume: {capacity_note(out['vm_m3'], deck_capacity_m3)}")
 
     out["capsized"] = result.capsized
     out["capsize_time_s"] = result.capsize_time_s

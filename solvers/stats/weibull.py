@@ -32,6 +32,11 @@ Cov = 0.2570 eta / n.
 Design value (paper): V_m = eta (ln n_o)^(1/xi), the value whose
 exceedance probability is p = 1/n_o, n_o the number of water-on-deck
 occurrences in the exposure (3 h) scaled from the record.
+
+V_m is a quantile of the fitted distribution, not bounded by the deck: with
+xi < 1 it can reach many times what the deck well holds before it spills.
+:func:`vm_exceeds_capacity` compares it with a capacity (m^3) and
+:func:`capacity_note` words the comparison; V_m itself is never clipped.
 """
 from __future__ import annotations
 
@@ -223,3 +228,22 @@ def weibull_extreme(maxima, record_s: float, exposure_s: float = HOURS_3_S,
         raise InputError("method", "must be 'least_squares' or 'maximum_likelihood'")
     n_o = scaled_count(fit.n_samples, record_s, exposure_s)
     return WeibullExtreme(fit.value_for_occurrences(n_o), n_o, fit)
+
+
+def vm_exceeds_capacity(vm_m3: float | None, deck_capacity_m3: float | None) -> bool | None:
+    """True when the design volume ``vm_m3`` exceeds the deck's capacity
+    ``deck_capacity_m3`` (both m^3), False when not, None when either is None."""
+    if vm_m3 is None or deck_capacity_m3 is None:
+        return None
+    return bool(vm_m3 > deck_capacity_m3)
+
+
+def capacity_note(vm_m3: float, deck_capacity_m3: float) -> str:
+    """The sentence (for ``notes`` and criterion reasons) saying that V_m lies beyond what the deck can hold.
+
+    A design value of the fitted distribution can exceed any physical bound
+    (with xi < 1 the tail is heavier than exponential); it is reported as
+    computed, and this says so, rather than clipped."""
+    return (f"V_m {vm_m3:.4g} m^3 exceeds the deck's capacity {deck_capacity_m3:.4g} m^3 "
+            "(at rest, up to the lowest bulwark top): an extrapolation of the Weibull fit, not a volume "
+            "the deck can hold")
