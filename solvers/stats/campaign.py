@@ -5,7 +5,9 @@ the operational limits they give (docs/campaigns.md).
   (:func:`solvers.seakeeping.campaign.run_campaign_realisation`): pooled
   Ochi 3-hour extremes of Z_r and roll with a bootstrap interval over
   realisations, the Weibull fit of the pooled water-volume maxima by least
-  squares (paper) with maximum likelihood beside it and V_m, capsize and
+  squares (paper) with maximum likelihood beside it and V_m, the deck's
+  capacity ``deck_capacity_m3`` (m^3, from the records) with the flag
+  ``vm_exceeds_deck_capacity`` (V_m kept as fitted, never clipped), capsize and
   stability-failure counts with Clopper-Pearson intervals, the mean time to
   failure and the probability of failure in the exposure, and each
   criterion's verdict.
@@ -33,7 +35,7 @@ from solvers.errors import InputError
 
 from .extremes import HOURS_3_S
 from .intervals import clopper_pearson, mttf_exponential, ochi_extreme_interval, pooled_ochi_extreme
-from .weibull import fit_weibull_ml, weibull_extreme
+from .weibull import capacity_note, fit_weibull_ml, vm_exceeds_capacity, weibull_extreme
 
 VM_BOOTSTRAP_RESAMPLES = 200  # each refits the LS Weibull (~4 ms): ~1 s a cell
 MIN_WEIBULL_EVENTS = 5  # fewest maxima solvers.stats.weibull fits two parameters to
@@ -111,6 +113,21 @@ def _vm_bootstrap_interval(records, exposure_s, confidence, seed):
     return float(lo), float(hi)
 
 
+def _deck_capacity(records):
+    """(capacity m^3 or None, note or None) of a cell from its records'
+    ``deck_capacity_m3`` (all equal for one model; if they differ, the
+    smallest, with a note; None if no record has one, e.g. records stored
+    before the capacity was reported)."""
+    caps = sorted({float(r["deck_capacity_m3"]) for r in records if r.get("deck_capacity_m3") is not None})
+    if not caps:
+        return None, None
+    note = None
+    if len(caps) > 1:
+        note = (f"deck capacity: the records give {len(caps)} values ({caps[0]:.4g} to {caps[-1]:.4g} m^3); "
+                "the smallest is used")
+    return caps[0], note
+
+
 def _failure_block(prefix, records, flag_key, time_key, exposure_s, confidence):
     """Counts, Clopper-Pearson interval of the per-realisation fraction,
     exponential MTTF and P(failure within the exposure) = 1 - exp(-exposure / MTTF)."""
@@ -155,6 +172,13 @@ def _criteria_verdicts(s, criteria):
     A statistic the records cannot give is resolved as documented: no deck
     wetting -> Z_re 0; fewer than three water events -> V_m is the largest
     volume seen; no roll cycle -> the criterion is not evaluated (None).
+
+    The V_m verdict carries a ``reason`` (text): the value against the
+    limit, and, when V_m exceeds the deck's capacity (``deck_capacity_m3``),
+    that it is an extrapolation of the Weibull fit beyond what the deck can
+    hold. Such a V_m is judged as computed (never clipped to the capacity),
+    so against a limit below the capacity it fails as any V_m above the
+    limit does.
     """
     out = {}
 
@@ -174,6 +198,13 @@ def _criteria_verdicts(s, criteria):
     add("roll", s["roll_extreme_deg"], criteria.get("roll_limit_deg"))
     vm = s["vm_m3"] if s["vm_m3"] is not None else s["water_max_m3"]
     add("vm", vm, criteria.get("vm_limit_m3"))
+    if "vm" in out and vm is not None:
+        v = out["vm"]
+        what = "V_m" if s["vm_m3"] is not None else "largest volume seen (too few occurrences for V_m)"
+        reason = f"{what} {vm:.4g} m^3 {'<=' if v['passed'] else '>'} limit {v['limit']:.4g} m^3"
+        if s.get("vm_exceeds_deck_capacity"):
+            reason += f"; {capacity_note(s['vm_m3'], s['deck_capacity_m3'])}"
+        v["reason"] = reason
     if criteria.get("capsize_probability_limit") is not None:
         add("capsize", s["capsize_probability"], criteria["capsize_probability_limit"])
     else:
@@ -199,7 +230,8 @@ def summarise_cell(campaign, cell, records: list[dict]) -> dict:
     if not records:  # not run (yet, or cancelled): no statistics, no verdict; limits treat it as missing
         return {"cell_index": cell.index, "table": getattr(cell, "table", ""), "kg_m": cell.kg_m, "hs_m": cell.hs_m,
                 "tz_s": cell.tz_s, "heading_deg": cell.heading_deg, "n_realisations": 0, "capsized": None,
-                "criteria": {}, "passed": None, "limiting_criterion": None, "notes": ["not run"]}
+                "deck_capacity_m3": None, "vm_exceeds_deck_capacity": None, "criteria": {}, "passed": None,
+                "limiting_criterion": None, "notes": ["not run"]}
     crit = campaign.criteria
     exposure_s = float(crit.get("exposure_s", HOURS_3_S))
     risk = float(crit.get("risk", 0.01))
@@ -252,6 +284,13 @@ def summarise_cell(campaign, cell, records: list[dict]) -> dict:
     else:
         notes.append(f"water volume: {maxima.size} occurrence(s), fewer than {MIN_WEIBULL_EVENTS} for a Weibull "
                      "fit; the V_m criterion uses the largest volume seen")
+    cap, cap_note = _deck_capacity(records)
+    s["deck_capacity_m3"] = cap
+    s["vm_exceeds_deck_capacity"] = vm_exceeds_capacity(s["vm_m3"], cap)
+    if cap_note:
+        notes.append(cap_note)
+    if s["vm_exceeds_deck_capacity"]:
+        notes.append(f"water volume: {capacity_note(s['vm_m3'], cap)}")
 
     s.update(_failure_block("capsize", records, "capsized", "capsize_time_s", exposure_s, conf))
     s.update(_failure_block("stability_failure", records, "stability_failure", "stability_failure_time_s",

@@ -1,0 +1,87 @@
+"""A cell's deck capacity and the flag V_m > capacity: from the records, V_m
+never clipped, the V_m criterion's reason, the "not run" cell and the CSV
+(synthetic records, no simulation)."""
+import csv
+import io
+import json
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from solvers.stats import weibull_extreme
+from solvers.stats.campaign import campaign_limits, summarise_cell, to_csv
+from tests.stats.test_campaign import crit, fake_cell, record
+
+
+def heavy_records(capacity_m3, n=2, seed=8):
+    """Records of Weibull maxima with shape 0.6 (xi < 1: V_m far above the largest volume seen)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        r = record(maxima=list(2.0 * rng.weibull(0.6, 40)))
+        r["deck_capacity_m3"] = capacity_m3
+        out.append(r)
+    return out
+
+
+def pooled_vm(records):
+    maxima = [m for r in records for m in r["water_maxima_m3"]]
+    return weibull_extreme(maxima, sum(r["record_s"] for r in records), 10800.0).value
+
+
+def test_vm_beyond_the_capacity_is_flagged_kept_and_said_in_the_reason():
+    recs = heavy_records(capacity_m3=20.0)  # holds every maximum (the engine clips at it)
+    vm = pooled_vm(recs)
+    assert vm > 20.0 > max(r["water_max_m3"] for r in recs)
+    camp = SimpleNamespace(criteria=crit(vm_limit_m3=0.5 * (20.0 + vm)), seed=3)
+    s = summarise_cell(camp, fake_cell(), recs)
+    assert s["deck_capacity_m3"] == 20.0 and s["vm_exceeds_deck_capacity"] is True
+    assert s["vm_m3"] == pytest.approx(vm, rel=1e-12)  # as fitted, not clipped to 20 m^3
+    v = s["criteria"]["vm"]
+    assert v["passed"] is False and s["limiting_criterion"] == "vm"  # fails a limit below it, as before
+    assert "> limit" in v["reason"] and "exceeds the deck's capacity 20 m^3" in v["reason"]
+    assert any("exceeds the deck's capacity" in n for n in s["notes"])
+    # a limit above V_m still passes (V_m judged as computed), the reason still says where V_m lies
+    s = summarise_cell(SimpleNamespace(criteria=crit(vm_limit_m3=2.0 * vm), seed=3), fake_cell(), recs)
+    assert s["criteria"]["vm"]["passed"] is True and "capacity" in s["criteria"]["vm"]["reason"]
+    (line,) = campaign_limits(SimpleNamespace(cells=[fake_cell()]), [s])["limits"]  # the reason does not disturb
+    assert (line["status"], line["limiting_criterion"]) == ("bounded_above", "vm")
+    json.dumps(s, allow_nan=False)
+
+
+def test_vm_within_the_capacity_is_not_flagged():
+    recs = heavy_records(capacity_m3=1e6)
+    camp = SimpleNamespace(criteria=crit(vm_limit_m3=20.0), seed=3)
+    s = summarise_cell(camp, fake_cell(), recs)
+    assert s["vm_exceeds_deck_capacity"] is False and s["deck_capacity_m3"] == 1e6
+    assert "capacity" not in s["criteria"]["vm"]["reason"]
+    assert not any("capacity" in n for n in s["notes"])
+
+
+def test_records_without_a_capacity_and_records_that_disagree():
+    recs = heavy_records(capacity_m3=None)
+    s = summarise_cell(SimpleNamespace(criteria=crit(vm_limit_m3=20.0), seed=3), fake_cell(), recs)
+    assert s["deck_capacity_m3"] is None and s["vm_exceeds_deck_capacity"] is None and s["vm_m3"] is not None
+    recs = heavy_records(capacity_m3=40.0)
+    recs[1]["deck_capacity_m3"] = 30.0
+    s = summarise_cell(SimpleNamespace(criteria=crit(vm_limit_m3=20.0), seed=3), fake_cell(), recs)
+    assert s["deck_capacity_m3"] == 30.0 and any("the smallest is used" in n for n in s["notes"])
+    # too few occurrences for a fit: no V_m, no flag; the criterion says it used the largest volume
+    r = record(maxima=[0.5, 1.5])
+    r["deck_capacity_m3"] = 1.0
+    s = summarise_cell(SimpleNamespace(criteria=crit(vm_limit_m3=2.0), seed=1), fake_cell(), [r])
+    assert s["vm_m3"] is None and s["vm_exceeds_deck_capacity"] is None and s["deck_capacity_m3"] == 1.0
+    assert s["criteria"]["vm"]["reason"].startswith("largest volume seen")
+    empty = summarise_cell(SimpleNamespace(criteria=crit(vm_limit_m3=2.0), seed=1), fake_cell(), [])
+    assert empty["deck_capacity_m3"] is None and empty["vm_exceeds_deck_capacity"] is None
+
+
+def test_capacity_and_flag_are_csv_columns():
+    camp = SimpleNamespace(criteria=crit(vm_limit_m3=20.0), seed=3)
+    cells = [summarise_cell(camp, fake_cell(index=i), [dict(r, cell_index=i) for r in heavy_records(cap)])
+             for i, cap in enumerate((20.0, 1e6))]
+    rows = list(csv.DictReader(io.StringIO(to_csv(cells))))
+    assert [r["vm_exceeds_deck_capacity"] for r in rows] == ["true", "false"]
+    assert [float(r["deck_capacity_m3"]) for r in rows] == [20.0, 1e6]
+    assert float(rows[0]["vm_m3"]) == cells[0]["vm_m3"] > 20.0
