@@ -15,6 +15,7 @@ import hashlib
 import hmac
 import secrets
 from dataclasses import dataclass
+from typing import Any
 
 from fastapi import Depends, Request
 from fastapi.security import APIKeyHeader
@@ -80,18 +81,28 @@ def revoke_key(session: Session, id_or_prefix: str) -> ApiKey | None:
     return row
 
 
+def _well_formed(key: str) -> bool:
+    return key.startswith(KEY_PREFIX) and len(key) >= PREFIX_CHARS + 8
+
+
+def _matches(key: str, key_hash: str | None, revoked_at) -> bool:
+    """``key`` hashes to ``key_hash`` (constant-time compare) and is not revoked. ``key_hash`` None:
+    no row has the key's prefix; the same work is done, so timing does not reveal which prefixes exist."""
+    if key_hash is None:
+        hmac.compare_digest(hash_key(key), "0" * 64)
+        return False
+    return hmac.compare_digest(hash_key(key), key_hash) and revoked_at is None
+
+
 def verify_key(session: Session, key: str) -> ApiKey | None:
     """The valid (unrevoked) key row matching ``key``, or None."""
-    if not key.startswith(KEY_PREFIX) or len(key) < PREFIX_CHARS + 8:
+    if not _well_formed(key):
         return None
     row = session.scalar(select(ApiKey).where(ApiKey.prefix == key[:PREFIX_CHARS]))
     if row is None:
-        # same work as a hit, so timing does not reveal which prefixes exist
-        hmac.compare_digest(hash_key(key), "0" * 64)
+        _matches(key, None, None)
         return None
-    if not hmac.compare_digest(hash_key(key), row.key_hash) or row.revoked_at is not None:
-        return None
-    return row
+    return row if _matches(key, row.key_hash, row.revoked_at) else None
 
 
 def _unauthorized(detail: str) -> Problem:
@@ -125,6 +136,30 @@ def authenticate(session: Session, key: str | None) -> Principal:
     if row is None:
         raise _unauthorized("the API key is unknown or revoked")
     return Principal(org_id=row.org_id, key_id=row.id)
+
+
+def authenticate_with(session: Session, key: str | None, entity, onclause, *options) -> tuple[Principal, Any]:
+    """The caller and one row of ``entity`` (or None) in one statement, one database round trip:
+    ``api_keys LEFT OUTER JOIN entity ON onclause WHERE api_keys.prefix = <the key's prefix>``.
+
+    The key is checked as :func:`authenticate` checks it (sha256 compared in constant time, a revoked
+    key refused) before the row is looked at, so an unknown or revoked key is a 401 whether or not the
+    row exists. The check reads the key's row on every request (nothing cached), so a revocation takes
+    effect at once in every API process. ``onclause`` must confine ``entity`` to the key's
+    organisation (``entity.org_id == ApiKey.org_id``) and to one row; ``options`` are loader options
+    for ``entity`` (e.g. ``joinedload`` of a collection, loaded by the same statement)."""
+    if not key:
+        raise _unauthorized(f"the {HEADER} header is required")
+    key = key.strip()
+    if not _well_formed(key):
+        raise _unauthorized("the API key is unknown or revoked")
+    stmt = (select(ApiKey.id, ApiKey.org_id, ApiKey.key_hash, ApiKey.revoked_at, entity)
+            .outerjoin(entity, onclause).where(ApiKey.prefix == key[:PREFIX_CHARS]).options(*options))
+    result = session.execute(stmt)
+    row = (result.unique() if options else result).first()
+    if not _matches(key, None if row is None else row.key_hash, None if row is None else row.revoked_at):
+        raise _unauthorized("the API key is unknown or revoked")
+    return Principal(org_id=row.org_id, key_id=row.id), row[4]
 
 
 def current_principal(

@@ -32,9 +32,19 @@ class Database:
     url: str
     engine: Engine
     sessionmaker: sessionmaker[Session]
+    #: sessions on autocommit connections (same pool): for reads only, see :meth:`read_session`
+    read_sessionmaker: sessionmaker[Session] | None = None
 
     def session(self) -> Session:
         return self.sessionmaker()
+
+    def read_session(self) -> Session:
+        """A session for a request that only reads, on an autocommit connection: each statement
+        is its own transaction, so no ``BEGIN`` before the first query and no ``ROLLBACK`` when the
+        connection goes back to the pool (two round trips fewer on PostgreSQL). Never write with it
+        (each flushed statement would commit on its own); a read that needs one snapshot must be a
+        single statement."""
+        return (self.read_sessionmaker or self.sessionmaker)()
 
 
 def make_engine(url: str) -> Engine:
@@ -73,7 +83,9 @@ def database(settings: Settings | None = None) -> Database:
         db = _databases.get(url)
         if db is None:
             engine = make_engine(url)
-            db = Database(url, engine, sessionmaker(engine, expire_on_commit=False))
+            db = Database(url, engine, sessionmaker(engine, expire_on_commit=False),
+                          sessionmaker(engine.execution_options(isolation_level="AUTOCOMMIT"),
+                                       expire_on_commit=False))
             _databases[url] = db
         return db
 

@@ -131,9 +131,14 @@ def get_job(session: Session, org_id: str, job_id: str, kind: str | None = None)
     """The organisation's job, else 404 (another organisation's job is not found either)."""
     job = session.get(Job, job_id)
     if job is None or job.org_id != org_id or (kind is not None and job.kind != kind):
-        what = {"squat_study": "squat study", "seakeeping_campaign": "seakeeping campaign"}.get(kind or "", "job")
-        raise Problem(404, f"no {what} with id {job_id!r}")
+        raise job_not_found(job_id, kind)
     return job
+
+
+def job_not_found(job_id: str, kind: str | None = None) -> Problem:
+    """The 404 of a job the caller's organisation does not have (of that ``kind``)."""
+    what = {"squat_study": "squat study", "seakeeping_campaign": "seakeeping campaign"}.get(kind or "", "job")
+    return Problem(404, f"no {what} with id {job_id!r}")
 
 
 def list_jobs(

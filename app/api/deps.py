@@ -1,4 +1,7 @@
-"""Dependencies shared by the routes: settings, session, caller, page size."""
+"""Dependencies shared by the routes: settings, session, caller, page size.
+
+The ones that do no I/O are ``async def``: FastAPI runs a plain ``def`` dependency in the
+thread pool (a hop, two thread switches, per request), an ``async`` one in the event loop."""
 from __future__ import annotations
 
 from fastapi import Depends, Header, Query, Request
@@ -10,11 +13,11 @@ from ..settings import Settings
 __all__ = ["Principal", "current_principal", "get_session", "get_settings", "page_size", "idempotency_key"]
 
 
-def get_settings(request: Request) -> Settings:
+async def get_settings(request: Request) -> Settings:
     return request.app.state.settings
 
 
-def page_size(
+async def page_size(
     page_size: int | None = Query(default=None, ge=1, description="Items per page (at most FAIRWAY_MAX_PAGE_SIZE)"),
     settings: Settings = Depends(get_settings),
 ) -> int:
@@ -25,7 +28,7 @@ def page_size(
     return page_size
 
 
-def idempotency_key(
+async def idempotency_key(
     key: str | None = Header(
         default=None,
         alias="Idempotency-Key",

@@ -6,14 +6,16 @@ from typing import Annotated
 
 from fastapi import APIRouter, Depends, Query, Request
 from pydantic import BeforeValidator
-from sqlalchemy.orm import Session
+from sqlalchemy import and_
+from sqlalchemy.orm import Session, joinedload
 from starlette.concurrency import run_in_threadpool
 
 from .. import jobs
-from ..auth import api_key_header, authenticate
+from ..auth import api_key_header, authenticate, authenticate_with
+from ..models import ApiKey, Job
 from ..problems import responses, validation_problem
 from ..schemas.common import JobOut, JobPage, JobStatus
-from .deps import Principal, current_principal, get_session, page_size
+from .deps import page_size
 
 
 def _iso_8601(value):
@@ -68,33 +70,47 @@ def add_job_views(router: APIRouter, kind: str, label: str) -> None:
     """Add the show and list routes for jobs of ``kind`` (``label`` e.g. 'squat study')."""
 
     async def show(job_id: str, request: Request, key: str | None = Depends(api_key_header)):
-        # The hottest route (clients poll it), so written for speed: the key check and the
-        # reads in one session and one thread-pool hop, the response validated in the event
-        # loop. The same checks as current_principal (authenticate); Depends(current_principal)
-        # + Depends(get_session) + a sync route cost four hops and FastAPI's dependency solving
-        # (measured: ~30 % less CPU per request this way).
+        # The hottest route (clients poll it), so written for speed: one thread-pool hop, one
+        # session on an autocommit connection (no BEGIN / ROLLBACK), and one statement for the
+        # key check, the job and its offsets (api_keys LEFT JOIN jobs LEFT JOIN offsets): on
+        # PostgreSQL two round trips (the pool's pre-ping and that statement) instead of six.
+        # The key checks are authenticate()'s (auth.authenticate_with); the response is
+        # validated in the event loop.
+        onclause = and_(Job.id == job_id, Job.org_id == ApiKey.org_id, Job.kind == kind)
+        options = (joinedload(Job.offset_results),) if kind == "squat_study" else ()
+
         def read() -> dict:
-            with request.app.state.db.session() as session:
-                principal = authenticate(session, key)
-                return jobs.job_out(jobs.get_job(session, principal.org_id, job_id, kind))
+            with request.app.state.db.read_session() as session:
+                _, job = authenticate_with(session, key, Job, onclause, *options)
+                if job is None:
+                    raise jobs.job_not_found(job_id, kind)
+                return jobs.job_out(job)
 
         return await run_in_threadpool(read)
 
-    def list_(
+    async def list_(
+        request: Request,
         status: JobStatus | None = Query(default=None),
         vessel: str | None = Query(default=None, max_length=200, description="Catalogue name or vessel id as submitted"),
         created_after: Annotated[IsoDateTime, Query(description="ISO 8601 with time zone")] = None,
         created_before: Annotated[IsoDateTime, Query(description="ISO 8601 with time zone")] = None,
         page_token: str | None = Query(default=None, max_length=500, description="next_page_token of the previous page"),
         size: int = Depends(page_size),
-        principal: Principal = Depends(current_principal),
-        session: Session = Depends(get_session),
+        key: str | None = Depends(api_key_header),
     ):
-        return jobs.list_jobs(
-            session, principal.org_id, kind, page_size=size, page_token=page_token, status=status, vessel=vessel,
-            created_after=_aware(created_after, "created_after"),
-            created_before=_aware(created_before, "created_before"),
-        )
+        # Like show: the key check and the page in one thread-pool hop and one autocommit session
+        # (pre-ping, key, page: three round trips; with Depends(current_principal) +
+        # Depends(get_session) + a sync route it was five round trips and five hops).
+
+        def read() -> dict:
+            with request.app.state.db.read_session() as session:
+                principal = authenticate(session, key)
+                return jobs.list_jobs(
+                    session, principal.org_id, kind, page_size=size, page_token=page_token, status=status,
+                    vessel=vessel, created_after=_aware(created_after, "created_after"),
+                    created_before=_aware(created_before, "created_before"))
+
+        return await run_in_threadpool(read)
 
     router.add_api_route(
         "/{job_id}", show, methods=["GET"], response_model=JobOut, name=f"get_{kind}",
