@@ -45,6 +45,17 @@ class CampaignCellOut(BaseModel):
     hs_m: float
     tz_s: float
     heading_deg: float
+    vm_m3: float | None = Field(
+        default=None, description="Design water volume on deck V_m, m^3: the Weibull (least-squares) quantile of "
+        "the pooled water-volume maxima at exceedance probability 1/n_o in the exposure; a statistic of the fitted "
+        "distribution, reported as computed (never clipped), so it can exceed deck_capacity_m3")
+    deck_capacity_m3: float | None = Field(
+        default=None, description="Volume of water the deck well holds at rest, upright, up to the lowest bulwark "
+        "top, m^3 (null for a hull without a bulwark, or a campaign run before it was reported)")
+    vm_exceeds_deck_capacity: bool | None = Field(
+        default=None, description="True when vm_m3 exceeds deck_capacity_m3: V_m is then an extrapolation of the "
+        "Weibull fit, not a volume the deck can hold (a V_m limit still judges vm_m3 as computed); null when "
+        "either is null")
 
 
 class CampaignCellPage(BaseModel):

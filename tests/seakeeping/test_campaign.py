@@ -1,6 +1,8 @@
 """Campaign definitions: validation naming fields, cell order, seeds, budget,
 and one tiny realisation run twice (bit-for-bit reproducible)."""
 import copy
+import csv
+import io
 import json
 from pathlib import Path
 
@@ -133,8 +135,11 @@ def test_a_realisation_is_reproducible_and_json():
     b = run_campaign_realisation(load_campaign(TINY), 0, 0)
     for key in ("zr_m0_m2", "n_deck_wetting", "roll_m0_rad2", "n_roll_periods", "record_s", "water_maxima_m3",
                 "capsized", "capsize_time_s", "stability_failure", "stability_failure_time_s", "wall_s",
-                "cell_index", "realisation_index", "seed", "roll_extreme_deg", "vm_m3"):
+                "cell_index", "realisation_index", "seed", "roll_extreme_deg", "vm_m3", "deck_capacity_m3",
+                "vm_exceeds_deck_capacity"):
         assert key in a, key
+    assert 50.0 < a["deck_capacity_m3"] < 200.0  # fishing-24's well: ~104 m^3 at 600 panels
+    assert a["vm_exceeds_deck_capacity"] is (None if a["vm_m3"] is None else a["vm_m3"] > a["deck_capacity_m3"])
     assert a["seed"] == c.seed_for(0, 0) and (a["cell_index"], a["realisation_index"]) == (0, 0)
     assert a["roll_m0_rad2"] > 0 and a["n_roll_periods"] >= 3 and a["record_s"] == pytest.approx(41.0, abs=0.2)
     assert a["exposure_s"] == 10800.0
@@ -176,8 +181,9 @@ def test_cli_run_on_two_workers(tmp_path):
     (cell,) = out["cells"]
     for key in ("kg_m", "hs_m", "tz_s", "heading_deg", "zr_extreme_m", "roll_extreme_deg", "vm_m3",
                 "capsized_fraction", "stability_failure_fraction", "roll_extreme_lower_deg", "roll_extreme_upper_deg",
-                "capsized_fraction_upper"):
+                "capsized_fraction_upper", "deck_capacity_m3", "vm_exceeds_deck_capacity"):
         assert key in cell, key
+    assert cell["deck_capacity_m3"] > 0.0
     assert cell["n_realisations"] == 2 and cell["roll_extreme_lower_deg"] <= cell["roll_extreme_upper_deg"]
     assert len(out["limits"]) == 1 and out["limits"][0]["status"] in ("bounded_above", "bounded_below", "extrapolated")
     assert "realisations 2/2" in p.stderr and "left" in p.stderr
@@ -190,6 +196,8 @@ def test_cli_run_on_two_workers(tmp_path):
     again = summarise_cell(c, c.cells[0], sorted(records, key=lambda r: r["realisation_index"]))
     assert again == cell
     assert (out_dir / "cells.csv").read_text().startswith("cell_index,")
+    (row,) = list(csv.DictReader(io.StringIO((out_dir / "cells.csv").read_text())))
+    assert float(row["deck_capacity_m3"]) == cell["deck_capacity_m3"]
     # a realisation run again alone, in this process, reproduces the worker's record bit for bit
     alone = run_campaign_realisation(c, 0, 1)
     rec1 = next(r for r in records if r["realisation_index"] == 1)

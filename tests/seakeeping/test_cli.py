@@ -21,8 +21,10 @@ def test_run_prints_the_statistics_block(tmp_path):
     out = json.loads(p.stdout)
     for key in ("zr_m0_m2", "roll_m0_rad2", "n_roll_periods", "n_deck_wetting", "n_water_events", "zr_extreme_m",
                 "roll_extreme_deg", "weibull_eta_m3", "weibull_xi", "vm_m3", "capsized", "capsize_time_s",
-                "stability_failure", "realtime_factor"):
+                "stability_failure", "realtime_factor", "deck_capacity_m3", "vm_exceeds_deck_capacity"):
         assert key in out, key
+    assert 50.0 < out["deck_capacity_m3"] < 200.0  # fishing-24's well at 600 panels, ~104 m^3
+    assert out["vm_exceeds_deck_capacity"] is (None if out["vm_m3"] is None else out["vm_m3"] > out["deck_capacity_m3"])
     assert out["roll_m0_rad2"] > 0 and out["n_roll_periods"] >= 3
     assert out["capsized"] is False
     assert out["n_wave_components"] == 200  # the default of solvers.waves.realise

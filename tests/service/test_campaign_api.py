@@ -149,7 +149,9 @@ def test_cells_filters_keyset_pages_and_limits(svc):
     assert seen == list(range(len(grid)))
     first = svc.client.get(url, params={"page_size": 1}, headers=svc.h()).json()["items"][0]
     assert first == {"index": 0, "kg_m": 2.24, "hs_m": 2.0, "tz_s": 6.0, "heading_deg": 0.0,
-                     "zr_extreme_m": 0.0, "n_realisations": 2}
+                     "zr_extreme_m": 0.0, "n_realisations": 2,
+                     # declared in the cell schema: null when the stored summary has none
+                     "vm_m3": None, "deck_capacity_m3": None, "vm_exceeds_deck_capacity": None}
     sel = svc.client.get(url, params={"kg_m": 3.04, "heading_deg": 90}, headers=svc.h()).json()
     assert [(c["kg_m"], c["hs_m"], c["heading_deg"]) for c in sel["items"]] == [(3.04, h, 90.0) for h in (2, 3, 4)]
     assert svc.client.get(url, params={"hs_m": 5}, headers=svc.h()).json()["items"] == []
