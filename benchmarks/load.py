@@ -19,7 +19,11 @@ keys, then:
 Printed: requests per second, per endpoint n / p50 / p99 / max (ms) and the
 ratio of the loaded p50 to the baseline p50, errors (any 5xx, any status not
 expected for that endpoint, any transport error; target 0), and how the
-submitted studies ended. ``--out FILE.json`` writes the same figures.
+submitted studies ended. Per process group (the API processes, the job worker
+and its pool, the private PostgreSQL's processes, the load client): the nice
+value, CPU used and the time spent runnable but waiting for a CPU (Linux
+schedstat, all threads), i.e. whether the worker runs niced and how long the
+API waited for a time slice. ``--out FILE.json`` writes the same figures.
 The client runs on the same machine as the server (2 shared cores in CI):
 figures are an upper bound of what the service itself costs.
 
@@ -55,6 +59,7 @@ FAIRWAY = [str(_BIN)] if _BIN.exists() else [
 STUDY = {"vessel": "mega-jumbo", "canal": {"width_m": 600, "depth_m": 19.65}, "offsets_m": [0.0],
          "gm_m": 5.0, "required_keel_clearance_m": 1.0, "mesh": "coarse"}
 TERMINAL = ("succeeded", "failed", "cancelled")
+PG_DATA: Path | None = None  # data folder of the private PostgreSQL cluster (--private-servers)
 
 # endpoint label -> statuses that are a correct answer under load
 EXPECTED = {
@@ -252,6 +257,84 @@ def api_pids(serve_pid: int) -> list[int]:
     return pids
 
 
+def children(pid: int) -> list[int]:
+    try:
+        return [int(k) for k in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+    except OSError:
+        return []
+
+
+def descendants(pid: int) -> list[int]:
+    out, todo = [], children(pid)
+    while todo:
+        k = todo.pop()
+        out.append(k)
+        todo.extend(children(k))
+    return out
+
+
+def worker_pids(serve_pid: int) -> list[int]:
+    """The job worker ``fairway serve`` started (``fairway worker``) and its Celery pool processes."""
+    for k in children(serve_pid):
+        try:
+            if b"\0worker\0" in Path(f"/proc/{k}/cmdline").read_bytes():
+                return [k, *descendants(k)]
+        except (OSError, IndexError):
+            pass
+    return []
+
+
+def postgres_pids() -> list[int]:
+    """The private PostgreSQL cluster's server processes (postmaster and backends), if this run started one."""
+    if PG_DATA is None:
+        return []
+    try:
+        postmaster = int((PG_DATA / "postmaster.pid").read_text().split()[0])
+    except (OSError, ValueError, IndexError):
+        return []
+    return [postmaster, *descendants(postmaster)]
+
+
+def sched(pid: int) -> tuple[float, float, int | None]:
+    """(CPU s, run-queue wait s, nice) of process ``pid``, all its threads: Linux
+    /proc/PID/task/TID/schedstat (time on a CPU and time spent runnable but waiting for one, ns;
+    live threads only) and the nice field of /proc/PID/stat; zeros if gone."""
+    run_s = wait_s = 0.0
+    try:
+        nice = int(Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[16])
+        tasks = list(Path(f"/proc/{pid}/task").iterdir())
+    except (OSError, ValueError, IndexError):
+        return 0.0, 0.0, None
+    for t in tasks:
+        try:
+            run_ns, wait_ns, _ = (t / "schedstat").read_text().split()
+        except (OSError, ValueError):
+            continue
+        run_s, wait_s = run_s + int(run_ns) / 1e9, wait_s + int(wait_ns) / 1e9
+    return run_s, wait_s, nice
+
+
+class Scheduling:
+    """CPU and run-queue wait of process groups over the load: a group starved of CPU waits long
+    runnable (the API waiting for a time slice is the latency tail on a shared machine)."""
+
+    def __init__(self, groups: dict[str, list[int]]):
+        self.groups = groups
+        self.t0 = {g: {p: sched(p) for p in pids} for g, pids in groups.items()}
+
+    def stop(self, elapsed_s: float, requests: int) -> dict:
+        out = {}
+        for g, pids in self.groups.items():
+            now = {p: sched(p) for p in pids}
+            cpu = sum(now[p][0] - self.t0[g][p][0] for p in pids)
+            wait = sum(now[p][1] - self.t0[g][p][1] for p in pids)
+            out[g] = {"processes": len(pids), "nice": sorted({v[2] for v in now.values() if v[2] is not None}),
+                      "cpu_core": cpu / elapsed_s, "runqueue_wait_s": wait,
+                      "wait_share": wait / (cpu + wait) if cpu + wait > 0 else float("nan"),
+                      "wait_ms_per_request": 1000 * wait / max(requests, 1)}
+        return out
+
+
 def drain(url: str, jobs: list[tuple[str, str]], timeout_s: float, ended: dict | None = None) -> dict[str, int]:
     """Wait for the jobs to end; returns counts per final status (``ended``: job id -> final JSON)."""
     deadline = time.monotonic() + timeout_s
@@ -311,6 +394,7 @@ def report(base: Stats, loaded: Stats, elapsed_s: float, jobs: dict[str, int], a
            "api_cpu_ms_per_request": 1000 * args.cpu["api_cpu_s"] / max(total, 1),
            "api_cpu_share_of_one_core": args.cpu["api_cpu_s"] / elapsed_s,
            "client_cpu_share_of_one_core": args.cpu["client_cpu_s"] / elapsed_s,
+           "scheduling": args.scheduling,
            "backend": "postgresql+redis" if args.database_url else "embedded (SQLite)"}
     print(f"\n{args.clients} clients (think {args.think_s} s), {elapsed_s:.1f} s, {total} requests, "
           f"{out['requests_per_s']:.0f} req/s, errors {errors}  [{out['backend']}, workers {args.workers}, "
@@ -321,6 +405,10 @@ def report(base: Stats, loaded: Stats, elapsed_s: float, jobs: dict[str, int], a
               f"{r['baseline_p50_ms']:9.1f} {r['p50_ratio_vs_baseline']:6.1f}")
     print(f"API CPU {out['api_cpu_ms_per_request']:.2f} ms per request, {out['api_cpu_share_of_one_core']:.2f} "
           f"core; load client {out['client_cpu_share_of_one_core']:.2f} core")
+    for g, v in args.scheduling.items():
+        print(f"  {g}: {v['processes']} processes, nice {v['nice']}, {v['cpu_core']:.2f} core, waited runnable "
+              f"{v['runqueue_wait_s']:.1f} s ({100 * v['wait_share']:.0f} % of its runnable time, "
+              f"{v['wait_ms_per_request']:.2f} ms per request)")
     print("submitted studies:", jobs, f"({args.study_mesh} mesh, {args.study_offsets} offsets); a job running "
           f"during {100 * args.busy:.0f} % of the load")
     for e in loaded.samples:
@@ -337,6 +425,8 @@ def _with_private_servers(argv: list[str]) -> int:
         raise SystemExit("no PostgreSQL binaries under /usr/lib/postgresql")
     pg.init()
     pg.start()
+    global PG_DATA
+    PG_DATA = Path(pg.data)
     try:
         rd.start()
         try:
@@ -393,10 +483,13 @@ def main(argv=None) -> int:
         window = [datetime.now(timezone.utc)]
         pids = api_pids(svc.proc.pid)
         api_cpu0, client_cpu0 = sum(map(cpu_s, pids)), time.process_time()
+        scheduling = Scheduling({"api": pids, "worker": worker_pids(svc.proc.pid), "postgresql": postgres_pids(),
+                                 "load client": [os.getpid()]})
         loaded, submitted, elapsed = asyncio.run(load(svc.url, keys, seed_jobs, args))
         args.loadavg.append(os.getloadavg()[0])
         window.append(datetime.now(timezone.utc))
         args.cpu = {"api_cpu_s": sum(map(cpu_s, pids)) - api_cpu0, "client_cpu_s": time.process_time() - client_cpu0}
+        args.scheduling = scheduling.stop(elapsed, sum(len(v) for v in loaded.lat.values()))
         ended: dict = {}
         jobs = drain(svc.url, submitted, args.drain_s, ended)
         args.busy = busy_fraction(ended, tuple(window))
