@@ -237,6 +237,10 @@ def _print_text(out: dict) -> None:
         print(f"{'beta [deg]':>10s}{head}")
         for h, line in zip(m["rows_heading_deg"], m["cells"]):
             print(f"{h:>10g}" + "".join(f"{x['text']:>22s}" for x in line))
+        caps = sorted({x["deck_capacity_m3"] for line in m["cells"] for x in line if x.get("vm_exceeds_deck_capacity")})
+        if caps:
+            print(f"* V_m beyond the deck's capacity ({' / '.join(f'{c:.1f}' for c in caps)} m^3 at rest to the lowest "
+                  "bulwark top): an extrapolation of the Weibull fit, not a volume the deck can hold")
         print()
     print("Limits: largest Hs meeting every criterion")
     for r in out["limits"]:

@@ -41,6 +41,7 @@ VM_BOOTSTRAP_RESAMPLES = 200  # each refits the LS Weibull (~4 ms): ~1 s a cell
 MIN_WEIBULL_EVENTS = 5  # fewest maxima solvers.stats.weibull fits two parameters to
 BOOTSTRAP_RESAMPLES = 2000
 CRITERIA = ("zr", "roll", "vm", "capsize", "stability_failure")
+VM_BEYOND_CAPACITY_MARK = "*"  # after V_m in the Table-1 text: beyond what the deck holds (an extrapolation)
 _LIMIT_KEY = {"zr": "zr_limit_m", "roll": "roll_limit_deg", "vm": "vm_limit_m3",
               "capsize": "capsize_probability_limit", "stability_failure": "stability_failure_probability_limit"}
 
@@ -487,8 +488,11 @@ def table1_matrices(campaign, cell_summaries) -> list[dict]:
     """The paper's Table 1 layout, one matrix per (table, KG): ``rows`` the
     headings (deg), ``columns`` the sea states ({hs_m, tz_s}), ``cells``
     [row][column] with ``zr_extreme_m``, ``roll_extreme_deg``, ``vm_m3``,
-    ``capsized``, ``passed`` and ``text`` ("Z_re / phi_e / V_m" as the paper
-    prints them, "cap" when any realisation capsized, "" when not run)."""
+    ``capsized``, ``passed``, ``deck_capacity_m3``,
+    ``vm_exceeds_deck_capacity`` and ``text`` ("Z_re / phi_e / V_m" as the
+    paper prints them, V_m followed by :data:`VM_BEYOND_CAPACITY_MARK` when
+    it exceeds the deck's capacity, "cap" when any realisation capsized, ""
+    when not run)."""
     summ = _by_index(cell_summaries)
     where = {(c.table, c.kg_m, c.hs_m, c.tz_s, c.heading_deg): c.index for c in campaign.cells}
     out = []
@@ -503,13 +507,17 @@ def table1_matrices(campaign, cell_summaries) -> list[dict]:
                     s = summ.get(where[(t["name"], kg, col["hs_m"], col["tz_s"], h)])
                     if s is None:
                         line.append({"text": "", "zr_extreme_m": None, "roll_extreme_deg": None, "vm_m3": None,
-                                     "capsized": None, "passed": None})
+                                     "capsized": None, "passed": None, "deck_capacity_m3": None,
+                                     "vm_exceeds_deck_capacity": None})
                         continue
+                    beyond = s.get("vm_exceeds_deck_capacity")
                     text = "cap" if s["capsized"] else (f"{_fmt(s['zr_extreme_m'], 2)} / "
-                                                        f"{_fmt(s['roll_extreme_deg'], 1)} / {_fmt(s['vm_m3'], 1)}")
+                                                        f"{_fmt(s['roll_extreme_deg'], 1)} / {_fmt(s['vm_m3'], 1)}"
+                                                        f"{VM_BEYOND_CAPACITY_MARK if beyond else ''}")
                     line.append({"text": text, "zr_extreme_m": s["zr_extreme_m"],
                                  "roll_extreme_deg": s["roll_extreme_deg"], "vm_m3": s["vm_m3"],
-                                 "capsized": s["capsized"], "passed": s["passed"]})
+                                 "capsized": s["capsized"], "passed": s["passed"],
+                                 "deck_capacity_m3": s.get("deck_capacity_m3"), "vm_exceeds_deck_capacity": beyond})
                 grid.append(line)
             out.append({"table": t["name"], "kg_m": kg, "rows_heading_deg": rows, "columns": cols, "cells": grid})
     return out

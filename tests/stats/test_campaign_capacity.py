@@ -14,8 +14,9 @@ from solvers.stats.campaign import campaign_limits, summarise_cell, to_csv
 from tests.stats.test_campaign import crit, fake_cell, record
 
 
-def heavy_records(capacity_m3, n=2, seed=8):
-    """Records of Weibull maxima with shape 0.6 (xi < 1: V_m far above the largest volume seen)."""
+def heavy_records(capacity_m3, n=1, seed=8):
+    """Records of Weibull maxima with shape 0.6 (xi < 1: V_m far above the largest volume seen); one
+    record by default (two or more bootstrap V_m, ~1 s a summary)."""
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(n):
@@ -63,7 +64,7 @@ def test_records_without_a_capacity_and_records_that_disagree():
     recs = heavy_records(capacity_m3=None)
     s = summarise_cell(SimpleNamespace(criteria=crit(vm_limit_m3=20.0), seed=3), fake_cell(), recs)
     assert s["deck_capacity_m3"] is None and s["vm_exceeds_deck_capacity"] is None and s["vm_m3"] is not None
-    recs = heavy_records(capacity_m3=40.0)
+    recs = heavy_records(capacity_m3=40.0, n=2)
     recs[1]["deck_capacity_m3"] = 30.0
     s = summarise_cell(SimpleNamespace(criteria=crit(vm_limit_m3=20.0), seed=3), fake_cell(), recs)
     assert s["deck_capacity_m3"] == 30.0 and any("the smallest is used" in n for n in s["notes"])
@@ -85,3 +86,24 @@ def test_capacity_and_flag_are_csv_columns():
     assert [r["vm_exceeds_deck_capacity"] for r in rows] == ["true", "false"]
     assert [float(r["deck_capacity_m3"]) for r in rows] == [20.0, 1e6]
     assert float(rows[0]["vm_m3"]) == cells[0]["vm_m3"] > 20.0
+
+
+def test_table1_text_marks_a_vm_beyond_the_capacity_and_the_cli_explains_it(capsys):
+    from app.cli.campaign import _print_text
+    from solvers.stats.campaign import VM_BEYOND_CAPACITY_MARK, table1_matrices
+
+    cells = [fake_cell(index=i, hs_m=hs, heading_deg=90.0, table="Baltic") for i, hs in enumerate((2.0, 3.0))]
+    camp = SimpleNamespace(criteria=crit(vm_limit_m3=20.0), seed=3, cells=cells, headings_deg=(90.0,),
+                           tables=({"name": "Baltic", "loadings_kg_m": [2.24],
+                                    "sea_states": [{"hs_m": 2.0, "tz_s": 6.0}, {"hs_m": 3.0, "tz_s": 6.0}]},))
+    summ = [summarise_cell(camp, c, [dict(r, cell_index=c.index) for r in heavy_records(cap)])
+            for c, cap in zip(cells, (20.0, 1e6))]
+    (m,) = table1_matrices(camp, summ)
+    beyond, within = m["cells"][0]
+    assert beyond["text"].endswith(f"{summ[0]['vm_m3']:.1f}{VM_BEYOND_CAPACITY_MARK}")
+    assert beyond["vm_exceeds_deck_capacity"] is True and beyond["deck_capacity_m3"] == 20.0
+    assert within["text"].endswith(f"{summ[1]['vm_m3']:.1f}") and within["vm_exceeds_deck_capacity"] is False
+    _print_text({"tables": [m], "limits": [], "polar": [], "n_realisations": 4, "total_simulated_s": 3920.0,
+                 "wall_s": 1.0})
+    out = capsys.readouterr().out
+    assert f"{summ[0]['vm_m3']:.1f}*" in out and "* V_m beyond the deck's capacity (20.0 m^3" in out
