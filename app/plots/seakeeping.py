@@ -173,6 +173,9 @@ def weibull_data(cell: dict, maxima) -> PlotData:
         if cell.get("vm_ml_m3") is not None:
             vm += f", {cell['vm_ml_m3']:.2f} m^3 (maximum likelihood)"
         notes.append(vm + ".")
+        if cell.get("vm_exceeds_deck_capacity"):
+            notes.append(f"V_m exceeds the deck's capacity of {cell['deck_capacity_m3']:.1f} m^3 (at rest, to the "
+                         "lowest bulwark top): an extrapolation of the fit, not a volume the deck can hold.")
     notes.append("The least-squares fit matches the bin averages of the pdf to the bar heights; the curves are "
                  "the pdf itself.")
     return PlotData(f"Weibull fit of water-volume maxima: {cell_title(cell)}", (panel,), tuple(notes))
