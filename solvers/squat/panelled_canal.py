@@ -1,37 +1,84 @@
 """Double-body flow in a canal of arbitrary cross-section: bed and banks panelled.
 
 The canal (a :class:`~solvers.squat.canal.SectionCanal` polyline, or a
-rectangular canal turned into one) is uniform along x. Its surface carries
-constant-strength **source** panels q_k with zero normal flow (the onset
-flow is tangential to it); the hull keeps the Morino unknowns phi. Both are
-mirrored in the rigid still-water plane (the banks end on z = 0). Writing
-the perturbation as phi = phi_h + phi_c (phi_c the canal sources' potential,
-phi_h the hull's Green representation):
+rectangular canal turned into one) is uniform along x. Its bed, banks and
+two end caps are panelled and, with the hull, mirrored in the rigid
+still-water plane (the banks end on z = 0), so hull and canal bound one
+closed fluid box. The perturbation potential phi is the **Morino unknown
+on every panel**, hull (h) and canal (c) alike, with Green's identity
+collocated at the panel centroids:
 
-    hull i:   sum_j D_ij phi_h,j + sum_k (S V)_ik q_k = sum_j S_ij sigma_j
-    canal k': sum_j Dn_k'j phi_h,j + sum_k (Cn + Sn V)_k'k q_k = sum_j Sn_k'j sigma_j
+    sum_j D_ij phi_j = sum_j S_ij sigma_j    (i, j over hull and canal)
 
-with sigma = -V.n, V_jk = n_j . grad (potential of canal panel k at hull
-panel j), Sn/Dn the normal derivatives at the canal centroids of the hull
-source/doublet potentials, Cn the canal panels' own normal-velocity
-influence (self term -1/2). Normal derivatives of the panel potentials are
-central differences along the field normal (step 1e-3 of the field panel
-size; the field point is never on the differentiated panel except for the
-self term, added analytically).
+with sigma = -V.n on the hull and 0 on the canal (the onset flow is
+tangential to bed and banks; on the caps the perturbation's normal flow is
+zero), S/D the source/doublet panel potentials (1/(4 pi) included, self
+doublet -1/2). The hull-hull block is :class:`DoubleBodySolver`'s own
+matrices (the image solver's, without bed and walls). A closed box leaves
+phi free up to a constant: fixed by a zero area-weighted mean over the
+canal, added to every equation (zero at the solution).
+
+*Why not canal sources.* Until this version the canal carried constant
+source panels with a zero-normal-flux condition (an indirect single
+layer). In a confined canal the perturbation tends to different constants
+far ahead of and behind the ship (the blockage step, about
+U Vol / (2 A) each side); a source sheet holds a constant interior
+potential only through its capacitance, a weak mode spread over the whole
+canal, so its discretisation error grew with the canal length and the
+sinkage force came out 13-21 % low (longer truncation: lower still). With
+phi itself unknown on the canal the step is just the canal panels' values,
+and the error no longer grows with length. For the same reason the canal
+blocks use the exact panel integrals out to CANAL_FAR_RATIO = 20 panel
+sizes (the hull's 5 sizes leave the point-dipole error, (size/2r)^2/3 per
+panel, to be summed over thousands of canal panels that must close the
+box; 10 sizes already suffice on the test cases).
+
+**Graded canal panelling** (:func:`canal_cells`). A constant-strength
+panel represents the hull's field on the bed only if it is not much larger
+than its distance to the hull: under a keel with gap g the field varies
+over about g. The canal surface is panelled by a quadtree on the unrolled
+(x, girth) plane of each polyline segment: base panels of
+``panel_size_m`` (default min(depth/2, width/8, Lpp/8)) over the ship,
+growing along x by GROWTH = 1.25 per panel up to MAX_ASPECT = 4 x that
+away from it, and every panel split (along x, along the girth, or both)
+until its side is at most ``distance_ratio`` x its centre's distance to
+the hull (nearest of the hull's vertices, edge mid-points, centroids and
+Gauss points), but not below MIN_PANEL_FRACTION x the base size. Panels do
+not share vertices (constant panels need no continuity), so the
+refinement stays local: under the keel the panel size follows the gap,
+and the count grows by about (hull plan area) / (ratio g)^2 only where the
+hull is near. Measured (docs/validation/panelled_canal.md): the Morino
+formulation is what closed the 13-21 % sinkage gap; the grading mainly
+helps the side force and yaw moment at a given panel count (confined case,
+0.6 m base panels: yaw moment -4.9 % uniform, +0.8 % graded).
 
 **Truncation.** The canal is panelled from ``-x_trunc`` to ``+x_trunc``
-about midship with ``x_trunc = truncation_lpp * Lpp`` (default 8): uniform
-stations of about the hull panel size over the ship plus half a ship
-length each side, then lengths growing geometrically (ratio 1.25), so the
-cost grows only with log(x_trunc). The canal is **closed by end caps** at
+about midship. Default: the hull's ends plus one section width (or depth,
+whichever is larger) each side. The canal is **closed by end caps** at
 +-x_trunc carrying the same zero-normal-perturbation condition: far from
 the ship the perturbation potential tends to constants (the return flow is
-local), so the caps are the right far condition and the truncation error
-falls exponentially with x_trunc, like the slowest canal mode
-exp(-pi x / W). An open-ended sheet would instead let the displaced flow
-escape round its ends and lose most of the blockage (with long graded
-panels it behaves like an image sum truncated near the ship: 25 % low on a
-Wigley hull in a 60 m x 8 m canal).
+local), so the caps are the right far condition; by images a closed cap
+acts like a mirrored ship at 2 x_trunc, whose influence decays like the
+slowest canal mode exp(-pi x / max(W, h)) of the mirrored section. The
+old default (1.5 Lpp, a 12 m spheroid in a 30 m wide canal) left that
+image at 3 W/2 from the hull and, with the source formulation, made the
+bank suction 5-6 % high (3 Lpp: 2 % low); one width beyond the hull's
+ends leaves about exp(-2 pi) of it (0.2 % in side force between 3 and
+4.5 Lpp on that case). An open-ended sheet would instead let the
+displaced flow escape round its ends and lose most of the blockage.
+
+**Bounds.** The canal panel count is at most ``max_canal_panels``
+(default :data:`MAX_CANAL_PANELS` = 3000), and hull + canal panels at most
+:data:`~solvers.squat.double_body.MAX_PANELS`. What is left automatic
+(``panel_size_m=None``, ``distance_ratio=None``: ratio from 1) is
+coarsened by COARSEN = 1.2 per step (ratio up to MAX_DISTANCE_RATIO = 4,
+base size up to max(depth, width/4)) until the panelling fits; if it
+cannot, or an explicit ``panel_size_m`` and ``distance_ratio`` exceed the
+bound, :class:`~solvers.errors.LimitError` (an InputError on ``canal``) is
+raised before any matrix is built. The panelling follows the offset, so
+the canal blocks are assembled per offset: M^2 + 2 N M panel integrals
+(two images each) and a dense (N + M)^2 solve (about 2 s for N = 588,
+M = 3000 on one core).
 """
 from __future__ import annotations
 
@@ -40,28 +87,40 @@ import time
 
 import numpy as np
 from numba import njit, prange
+from scipy.spatial import cKDTree
 
-from ..errors import InputError, LimitError
+from ..errors import InputError, LimitError, require_positive_finite
 from ..hull.mesh import Mesh
 from .canal import RectangularCanal, SectionCanal
 from .double_body import MAX_PANELS, DoubleBodySolver, FlowSolution
 from .kernels import panel_arrays, panel_sd_q
 
-GROWTH = 1.15
-#: longest canal panel along x, in girth panel sizes
+#: growth of the base canal panel length along x away from the ship
+GROWTH = 1.25
+#: longest base canal panel along x, in base panel sizes
 MAX_ASPECT = 4.0
-#: canal panel budget when the panel size is chosen automatically
+#: canal panel bound (raised as LimitError beyond it)
 MAX_CANAL_PANELS = 3000
-DEFAULT_TRUNCATION_LPP = 2.0
+#: canal panel side / distance to the hull, automatic start and coarsest value
+DEFAULT_DISTANCE_RATIO = 1.0
+MAX_DISTANCE_RATIO = 4.0
+#: coarsening factor per step of the automatic panelling
+COARSEN = 1.2
+#: default truncation beyond the hull's ends, in max(section width, depth)
+TRUNCATION_WIDTHS = 1.0
+#: point (far-field) panel kernels only beyond this many panel sizes in the
+#: blocks that involve the canal (see the module docstring)
+CANAL_FAR_RATIO = 20.0
+#: no canal panel side below this fraction of the base panel size
+MIN_PANEL_FRACTION = 1.0 / 256.0
 
 
 @njit(cache=True, parallel=True, nogil=True)
-def _influence(fx, fd, delta, self_idx, P, tri, C, N, A, SZ, maps, far_ratio, S, D):
-    """Potentials (delta == 0) or their derivatives along fd (central
-    differences with step delta[i]) at field points fx of every panel with
-    its images ``maps`` (rows sy, ty, sz, tz acting on the field point).
-    S: source, D: doublet, both including 1/(4 pi). Self panel (self_idx):
-    the derivative of the source potential is the fluid-side limit -1/2."""
+def _influence(fx, self_idx, P, tri, C, N, A, SZ, maps, far_ratio, S, D):
+    """Source (S) and doublet (D) potentials, 1/(4 pi) included, at field
+    points fx of every panel with its images ``maps`` (rows sy, ty, sz, tz
+    acting on the field point). The doublet of a panel at its own centroid
+    (``self_idx[i] == j``) is the fluid-side limit -2 pi / (4 pi) = -1/2."""
     m = fx.shape[0]
     n = C.shape[0]
     inv4pi = 1.0 / (4.0 * math.pi)
@@ -72,65 +131,140 @@ def _influence(fx, fd, delta, self_idx, P, tri, C, N, A, SZ, maps, far_ratio, S,
             s = 0.0
             d = 0.0
             for k in range(maps.shape[0]):
-                if delta[i] == 0.0:
-                    xm[0] = fx[i, 0]
-                    xm[1] = maps[k, 0] * fx[i, 1] + maps[k, 1]
-                    xm[2] = maps[k, 2] * fx[i, 2] + maps[k, 3]
-                    sk, dk = panel_sd_q(xm, P[j], tri[j], C[j], N[j], A[j], SZ[j], far_ratio, qs)
-                    s += sk
-                    d += dk
-                else:
-                    if k == 0 and self_idx[i] == j:
-                        s += -2.0 * math.pi
-                        continue
-                    sp = 0.0
-                    dp = 0.0
-                    for sg in (1.0, -1.0):
-                        x0 = fx[i, 0] + sg * delta[i] * fd[i, 0]
-                        x1 = fx[i, 1] + sg * delta[i] * fd[i, 1]
-                        x2 = fx[i, 2] + sg * delta[i] * fd[i, 2]
-                        xm[0] = x0
-                        xm[1] = maps[k, 0] * x1 + maps[k, 1]
-                        xm[2] = maps[k, 2] * x2 + maps[k, 3]
-                        sk, dk = panel_sd_q(xm, P[j], tri[j], C[j], N[j], A[j], SZ[j], far_ratio, qs)
-                        sp += sg * sk
-                        dp += sg * dk
-                    s += sp / (2.0 * delta[i])
-                    d += dp / (2.0 * delta[i])
+                xm[0] = fx[i, 0]
+                xm[1] = maps[k, 0] * fx[i, 1] + maps[k, 1]
+                xm[2] = maps[k, 2] * fx[i, 2] + maps[k, 3]
+                sk, dk = panel_sd_q(xm, P[j], tri[j], C[j], N[j], A[j], SZ[j], far_ratio, qs)
+                if k == 0 and self_idx[i] == j:
+                    dk = -2.0 * math.pi
+                s += sk
+                d += dk
             S[i, j] = s * inv4pi
             D[i, j] = d * inv4pi
 
 
 def _gauss_points(mesh: Mesh):
     """2 x 2 Gauss points of every (bilinear) panel, 4 consecutive rows per
-    panel, and the owning panel index of each."""
+    panel."""
     c = mesh.vertices[mesh.faces]
     g = 0.5 - 0.5 / math.sqrt(3.0), 0.5 + 0.5 / math.sqrt(3.0)
     pts = []
     for u in g:
         for v in g:
             pts.append((1 - u) * (1 - v) * c[:, 0] + u * (1 - v) * c[:, 1] + u * v * c[:, 2] + (1 - u) * v * c[:, 3])
-    pts = np.stack(pts, axis=1).reshape(-1, 3)
-    return np.ascontiguousarray(pts), np.repeat(np.arange(mesh.n_panels), 4)
+    return np.stack(pts, axis=1).reshape(-1, 3)
 
 
-def _average4(a: np.ndarray) -> np.ndarray:
-    return a.reshape(-1, 4, a.shape[1]).mean(axis=1)
+def hull_samples(mesh: Mesh) -> np.ndarray:
+    """Points on the hull for distance queries: vertices, centroids, edge
+    mid-points and 2 x 2 Gauss points of every panel."""
+    c = mesh.vertices[mesh.faces]
+    pts = [mesh.vertices, c.mean(axis=1), _gauss_points(mesh)]
+    pts += [0.5 * (c[:, k] + c[:, (k + 1) % 4]) for k in range(4)]
+    return np.concatenate(pts)
 
 
-def _stations(lpp_m: float, dx_m: float, x_trunc_m: float) -> np.ndarray:
-    half = 0.5 * lpp_m + 0.5 * lpp_m
-    n = max(2, int(math.ceil(2 * half / dx_m)))
-    core = np.linspace(-half, half, n + 1)
-    out = [core]
-    step = core[1] - core[0]
-    x, right = half, []
-    while x < x_trunc_m - 1e-9 * x_trunc_m:
-        step = min(step * GROWTH, MAX_ASPECT * dx_m)
-        x = min(x + step, x_trunc_m)
-        right.append(x)
-    right = np.array(right)
-    return np.concatenate([-right[::-1], core, right])
+def _base_stations(x_lo: float, x_hi: float, size_m: float, x_trunc_m: float) -> np.ndarray:
+    """Uniform stations of about ``size_m`` over [x_lo, x_hi], then growing
+    by GROWTH per panel (up to MAX_ASPECT x size) out to +-x_trunc."""
+    n = max(2, int(math.ceil((x_hi - x_lo) / size_m)))
+    core = np.linspace(x_lo, x_hi, n + 1)
+    sides = []
+    for start, sign in ((x_hi, 1.0), (x_lo, -1.0)):
+        out, x, step = [], start, core[1] - core[0]
+        while sign * x < x_trunc_m * (1 - 1e-9):
+            step = min(step * GROWTH, MAX_ASPECT * size_m)
+            x = x + sign * step
+            if x_trunc_m - sign * x < 0.3 * step:
+                x = sign * x_trunc_m
+            out.append(x)
+        sides.append(np.array(out))
+    return np.concatenate([sides[1][::-1], core, sides[0]])
+
+
+def canal_cells(points_y_z_m: np.ndarray, hull_points_m: np.ndarray, size_m: float, distance_ratio: float,
+                x_trunc_m: float, max_cells: int) -> tuple[np.ndarray, np.ndarray]:
+    """Graded canal panels as cells ``(x0, x1, segment, s0, s1)`` (metres;
+    s arc length along the polyline segment) of the section polyline
+    (points in the ship's y, z), refined until each side is at most
+    ``distance_ratio`` x the distance of the cell centre to the nearest
+    hull point (see the module docstring). Returns the cells and the base
+    x stations. Raises LimitError beyond ``max_cells``."""
+    tree = cKDTree(hull_points_m)
+    x = _base_stations(hull_points_m[:, 0].min() - 0.5 * size_m, hull_points_m[:, 0].max() + 0.5 * size_m,
+                       size_m, x_trunc_m)
+    a, b = points_y_z_m[:-1], points_y_z_m[1:]
+    length = np.hypot(*(b - a).T)
+    tangent = (b - a) / length[:, None]
+    base = []
+    for k, lk in enumerate(length):
+        sb = np.linspace(0.0, lk, max(1, int(math.ceil(lk / size_m))) + 1)
+        for s0, s1 in zip(sb[:-1], sb[1:]):
+            base += [(x0, x1, k, s0, s1) for x0, x1 in zip(x[:-1], x[1:])]
+    cells, done, n_done = np.array(base, dtype=float), [], 0
+    h_min = MIN_PANEL_FRACTION * size_m
+    while len(cells):
+        k = cells[:, 2].astype(int)
+        centre = np.column_stack([0.5 * (cells[:, 0] + cells[:, 1]),
+                                  a[k] + 0.5 * (cells[:, 3] + cells[:, 4])[:, None] * tangent[k]])
+        lim = np.maximum(distance_ratio * tree.query(centre)[0], h_min) * (1 + 1e-9)
+        sx = cells[:, 1] - cells[:, 0] > lim
+        ss = cells[:, 4] - cells[:, 3] > lim
+        keep = ~(sx | ss)
+        done.append(cells[keep])
+        n_done += int(keep.sum())
+        c, sx, ss = cells[~keep], sx[~keep], ss[~keep]
+        xm = 0.5 * (c[:, 0] + c[:, 1])
+        left = c.copy()
+        left[sx, 1] = xm[sx]
+        right = c[sx].copy()
+        right[:, 0] = xm[sx]
+        out = []
+        for part, split in ((left, ss), (right, ss[sx])):
+            sm = 0.5 * (part[split, 3] + part[split, 4])
+            lower = part.copy()
+            lower[split, 4] = sm
+            upper = part[split].copy()
+            upper[:, 3] = sm
+            out += [lower, upper]
+        cells = np.concatenate(out)
+        if n_done + len(cells) > max_cells:
+            raise LimitError("canal", f"the graded canal panelling needs more than {max_cells} canal panels "
+                                      f"(panel/distance ratio {distance_ratio:g}); the hull is too close to the "
+                                      f"bed or banks for the panel budget, or use a coarser panel_size_m")
+    return np.concatenate(done), x
+
+
+def canal_mesh(section: SectionCanal, hull: Mesh, size_m: float, distance_ratio: float, x_trunc_m: float,
+               offset_m: float = 0.0, max_cells: int = MAX_CANAL_PANELS) -> Mesh:
+    """Graded source panels on the bed and banks (:func:`canal_cells`) plus
+    the two end caps, ship water frame (the section's y shifted by -offset
+    so the ship's centre line is y = 0; ``hull`` in that frame), normals
+    into the water. LimitError beyond ``max_cells`` panels in all."""
+    p = section.points_y_z_m - np.array([offset_m, 0.0])
+    cells, x = canal_cells(p, hull_samples(hull), size_m, distance_ratio, x_trunc_m, max_cells)
+    a, b = p[:-1], p[1:]
+    tangent = (b - a) / np.hypot(*(b - a).T)[:, None]
+    k = cells[:, 2].astype(int)
+
+    def corner(xc, s):
+        yz = a[k] + s[:, None] * tangent[k]
+        return np.column_stack([xc, yz])
+
+    v = np.stack([corner(cells[:, 0], cells[:, 3]), corner(cells[:, 0], cells[:, 4]),
+                  corner(cells[:, 1], cells[:, 4]), corner(cells[:, 1], cells[:, 3])], axis=1)
+    n = len(cells)
+    mesh = Mesh(v.reshape(-1, 3), np.arange(4 * n).reshape(n, 4), "canal")
+    # orient into the water: the bed normal of a left-to-right polyline is (-dz, dy)
+    want = np.column_stack([-tangent[k, 1], tangent[k, 0]])
+    if np.sum(mesh.normals[:, 1:] * want) < 0:
+        mesh = mesh.flipped()
+    g = _girth_points(p, size_m)
+    for xe, sign in ((x[-1], -1.0), (x[0], 1.0)):
+        mesh = mesh + _end_cap(g, xe, sign, size_m)
+    if mesh.n_panels > max_cells:
+        raise LimitError("canal", f"{mesh.n_panels} canal panels with the end caps, more than {max_cells}")
+    return mesh
 
 
 def _girth_points(points: np.ndarray, ds_m: float) -> np.ndarray:
@@ -142,32 +276,7 @@ def _girth_points(points: np.ndarray, ds_m: float) -> np.ndarray:
     return np.array(out)
 
 
-def canal_mesh(section: SectionCanal, lpp_m: float, panel_size_m: float, truncation_lpp: float,
-               offset_m: float = 0.0) -> Mesh:
-    """Source panels on the bed and banks, ship water frame (the section's
-    y shifted by -offset so the ship's centre line is y = 0), normals into
-    the water."""
-    x = _stations(lpp_m, panel_size_m, truncation_lpp * lpp_m)
-    g = _girth_points(section.points_y_z_m, panel_size_m)
-    nx, ng = len(x), len(g)
-    X = np.repeat(x, ng)
-    Y = np.tile(g[:, 0] - offset_m, nx)
-    Z = np.tile(g[:, 1], nx)
-    v = np.column_stack([X, Y, Z])
-    idx = np.arange(nx * ng).reshape(nx, ng)
-    f = np.stack([idx[:-1, :-1], idx[:-1, 1:], idx[1:, 1:], idx[1:, :-1]], axis=-1).reshape(-1, 4)
-    mesh = Mesh(v, f, "canal")
-    # orient into the water: the bed normal of a left-to-right polyline is (-dz, dy)
-    t = g[1:] - g[:-1]
-    want = np.tile(np.column_stack([-t[:, 1], t[:, 0]]), (nx - 1, 1))
-    if np.sum(mesh.normals[:, 1:] * want) < 0:
-        mesh = mesh.flipped()
-    for xe, sign in ((x[-1], -1.0), (x[0], 1.0)):
-        mesh = mesh + _end_cap(g, xe, sign, panel_size_m, offset_m)
-    return mesh
-
-
-def _end_cap(g: np.ndarray, x_m: float, normal_x: float, ds_m: float, offset_m: float) -> Mesh:
+def _end_cap(g: np.ndarray, x_m: float, normal_x: float, ds_m: float) -> Mesh:
     """The canal cross-section at x = x_m as panels (normal along normal_x):
     vertical strips between consecutive girth points and the waterline."""
     verts, faces = [], []
@@ -176,14 +285,13 @@ def _end_cap(g: np.ndarray, x_m: float, normal_x: float, ds_m: float, offset_m: 
             continue
         nz = max(1, int(math.ceil(max(-z0, -z1) / ds_m)))
         for k in range(nz):
-            a, b = k / nz, (k + 1) / nz
-            quad = [(y0, z0 * (1 - a)), (y1, z1 * (1 - a)), (y1, z1 * (1 - b)), (y0, z0 * (1 - b))]
+            lo, hi = k / nz, (k + 1) / nz
+            quad = [(y0, z0 * (1 - lo)), (y1, z1 * (1 - lo)), (y1, z1 * (1 - hi)), (y0, z0 * (1 - hi))]
             base = len(verts)
-            verts += [(x_m, yy - offset_m, zz) for yy, zz in quad]
+            verts += [(x_m, yy, zz) for yy, zz in quad]
             faces.append([base, base + 1, base + 2, base + 3])
     cap = Mesh(np.array(verts), np.array(faces), "canal end")
-    keep = cap.areas > 0
-    cap = cap.extract(keep)
+    cap = cap.extract(cap.areas > 0)
     wrong = cap.normals[:, 0] * normal_x < 0
     if wrong.any():
         cap = Mesh(cap.vertices, np.where(wrong[:, None], cap.flipped().faces, cap.faces), cap.name)
@@ -191,16 +299,27 @@ def _end_cap(g: np.ndarray, x_m: float, normal_x: float, ds_m: float, offset_m: 
 
 
 class PanelledCanalSolver:
-    """Double-body Morino hull in a panelled canal (see module docstring).
+    """Double-body Morino flow with the canal panelled (module docstring).
 
     ``mesh``: wetted hull, water frame. ``canal``: SectionCanal or
-    RectangularCanal (finite width and depth). ``panel_size_m``: canal panel
-    size near the ship (default: the hull's median panel size, at least
-    Lpp/60). ``truncation_lpp``: canal length each side of midship in ship
-    lengths."""
+    RectangularCanal (finite width and depth). ``panel_size_m``: base canal
+    panel size over the ship (default min(depth/2, width/8, Lpp/8),
+    coarsened to fit the bound), refined near the hull to
+    ``distance_ratio`` x the distance to it (default: from 1, coarsened to
+    fit). ``truncation_lpp``: canal length each side of midship in ship
+    lengths (default: the hull's ends plus max(section width, depth)).
+    ``far_ratio``: the hull-hull kernels' point-form distance (as
+    DoubleBodySolver); ``canal_far_ratio`` the same for blocks with canal
+    panels. ``max_canal_panels``: the bound (default MAX_CANAL_PANELS).
+
+    After :meth:`solve`: ``n_canal_panels``, ``panel_size_used_m``,
+    ``distance_ratio_used`` of that offset's panelling; the solution
+    carries ``canal_mesh`` and ``canal_phi_m2_s``."""
 
     def __init__(self, mesh: Mesh, canal, panel_size_m: float | None = None,
-                 truncation_lpp: float = DEFAULT_TRUNCATION_LPP, far_ratio: float = 5.0):
+                 truncation_lpp: float | None = None, far_ratio: float = 5.0,
+                 distance_ratio: float | None = None, max_canal_panels: int | None = None,
+                 canal_far_ratio: float = CANAL_FAR_RATIO):
         if isinstance(canal, RectangularCanal):
             if not (math.isfinite(canal.width_m) and math.isfinite(canal.depth_m)):
                 raise InputError("canal", "a panelled canal needs finite width and depth")
@@ -212,25 +331,33 @@ class PanelledCanalSolver:
         self.hull = DoubleBodySolver(mesh, None, far_ratio=far_ratio)
         self.mesh = self.hull.mesh
         self.far_ratio = far_ratio
+        self.canal_far_ratio = float(canal_far_ratio)
         lpp = float(np.ptp(self.mesh.vertices[:, 0]))
         self.lpp_m = lpp
+        self._auto_size = panel_size_m is None
         if panel_size_m is None:
-            # hull panel size, but keep the canal within MAX_CANAL_PANELS
-            girth = float(np.sum(np.hypot(*np.diff(canal.points_y_z_m, axis=0).T)))
-            budget = math.sqrt(girth * 2.0 * (lpp + 0.3 * truncation_lpp * lpp) / MAX_CANAL_PANELS)
-            size = max(float(np.median(self.hull._arrays[5])), budget)
+            size = min(0.5 * canal.depth_m, lpp / 8.0, canal.width_m / 8.0)
         else:
-            size = float(panel_size_m)
-        self.panel_size_m = max(size, lpp / 60.0)
-        self.truncation_lpp = float(truncation_lpp)
+            size = require_positive_finite("panel_size_m", panel_size_m)
+        self.panel_size_m = float(size)
+        if truncation_lpp is None:
+            x_end = float(np.max(np.abs(self.mesh.vertices[:, 0])))
+            self.x_trunc_m = x_end + TRUNCATION_WIDTHS * max(canal.width_m, canal.depth_m)
+        else:
+            self.x_trunc_m = require_positive_finite("truncation_lpp", truncation_lpp) * lpp
+            if self.x_trunc_m <= float(np.max(np.abs(self.mesh.vertices[:, 0]))):
+                raise InputError("truncation_lpp", "the canal must extend beyond the hull's ends")
+        self.truncation_lpp = self.x_trunc_m / lpp
+        if distance_ratio is not None:
+            distance_ratio = require_positive_finite("distance_ratio", distance_ratio)
+        self.distance_ratio = distance_ratio
+        budget = MAX_CANAL_PANELS if max_canal_panels is None else int(max_canal_panels)
+        self.max_canal_panels = min(budget, MAX_PANELS - self.mesh.n_panels)
+        if self.max_canal_panels < 1:
+            raise LimitError("mesh", f"{self.mesh.n_panels} hull panels leave no canal panels within {MAX_PANELS}")
         self._maps = np.array([[1.0, 0.0, 1.0, 0.0], [1.0, 0.0, -1.0, 0.0]])
-        self._cc = None
         self.timings_s: dict[str, float] = {}
-        m0 = canal_mesh(self.section, lpp, self.panel_size_m, self.truncation_lpp)
-        self.n_canal_panels = m0.n_panels
-        if self.n_canal_panels + self.mesh.n_panels > MAX_PANELS:
-            raise LimitError("canal", f"{self.n_canal_panels} canal + {self.mesh.n_panels} hull panels exceed the "
-                                      f"limit {MAX_PANELS}; use a coarser mesh or a shorter truncation")
+        self.canal_mesh(0.0)  # refuses a panelling beyond the bound before any work
 
     @property
     def n_panels(self) -> int:
@@ -238,51 +365,72 @@ class PanelledCanalSolver:
 
     @property
     def n_unknowns(self) -> int:
+        """Hull + canal unknowns of the last panelling (the canal panelling
+        follows the offset)."""
         return self.mesh.n_panels + self.n_canal_panels
 
-    def _block(self, field_pts, field_dirs, delta, self_idx, arrays):
+    def canal_mesh(self, offset_m: float) -> Mesh:
+        """The graded canal panelling at ``offset_m``; sets
+        ``n_canal_panels``, ``panel_size_used_m`` and
+        ``distance_ratio_used``. What was left automatic (``panel_size_m``,
+        ``distance_ratio``) is coarsened by COARSEN per step until the
+        panelling fits ``max_canal_panels`` (ratio up to
+        MAX_DISTANCE_RATIO, base size up to max(depth, width / 4));
+        LimitError when it cannot."""
+        size = self.panel_size_m
+        ratio = DEFAULT_DISTANCE_RATIO if self.distance_ratio is None else self.distance_ratio
+        size_max = max(self.section.depth_m, 0.25 * self.section.width_m)
+        while True:
+            try:
+                m = canal_mesh(self.section, self.mesh, size, ratio, self.x_trunc_m, offset_m,
+                               self.max_canal_panels)
+                break
+            except LimitError:
+                more_ratio = self.distance_ratio is None and ratio < MAX_DISTANCE_RATIO
+                more_size = self._auto_size and size < size_max
+                if not (more_ratio or more_size):
+                    raise
+                ratio = min(ratio * COARSEN, MAX_DISTANCE_RATIO) if more_ratio else ratio
+                size = min(size * COARSEN, size_max) if more_size else size
+        self.n_canal_panels = m.n_panels
+        self.panel_size_used_m = size
+        self.distance_ratio_used = ratio
+        return m
+
+    def _block(self, field_pts, self_idx, arrays):
         P, tri, C, N, A, SZ = arrays
         m = len(field_pts)
         S = np.empty((m, len(C)))
         D = np.empty((m, len(C)))
-        _influence(np.ascontiguousarray(field_pts), np.ascontiguousarray(field_dirs), np.ascontiguousarray(delta),
-                   np.ascontiguousarray(self_idx), P, tri, C, N, A, SZ, self._maps, self.far_ratio, S, D)
+        _influence(np.ascontiguousarray(field_pts), np.ascontiguousarray(self_idx, dtype=np.int64),
+                   P, tri, C, N, A, SZ, self._maps, self.canal_far_ratio, S, D)
         return S, D
 
     def solve(self, offset_m: float = 0.0, speed_m_s: float = 1.0) -> FlowSolution:
         t0 = time.perf_counter()
         U = float(speed_m_s)
         onset = np.array([-U, 0.0, 0.0])
-        cmesh = canal_mesh(self.section, self.lpp_m, self.panel_size_m, self.truncation_lpp, offset_m)
+        cmesh = self.canal_mesh(offset_m)
         ca = panel_arrays(cmesh)
         ha = self.hull._arrays
-        cc, cn, csz = ca[2], ca[3], ca[5]
-        hc, hn, hsz = ha[2], ha[3], ha[5]
-        n, m = len(hc), len(cc)
+        hc, hn = ha[2], ha[3]
+        n, m = len(hc), len(ca[2])
         S_hh, D_hh = self.hull.own_matrices()
-        # canal conditions: zero normal flux averaged over 2 x 2 Gauss points
-        # of each panel (centroid collocation leaks where the hull's field
-        # curves across a panel, e.g. on the bed under the keel)
-        gp, gidx = _gauss_points(cmesh)
-        gn, gd = cn[gidx], 1e-3 * csz[gidx]
-        if self._cc is None:  # canal on itself: independent of the offset
-            self._cc = _average4(self._block(gp, gn, gd, gidx, ca)[0])
-        Cn = self._cc
-        Sc_hc, _ = self._block(hc, hn, np.zeros(n), -np.ones(n, dtype=np.int64), ca)
-        V_hc, _ = self._block(hc, hn, 1e-3 * hsz, -np.ones(n, dtype=np.int64), ca)
-        Sn_ch, Dn_ch = self._block(gp, gn, gd, -np.ones(len(gp), dtype=np.int64), ha)
-        Sn_ch, Dn_ch = _average4(Sn_ch), _average4(Dn_ch)
+        none_h, none_c = -np.ones(n), -np.ones(m)
+        _, D_hc = self._block(hc, none_h, ca)  # canal doublets at the hull
+        S_ch, D_ch = self._block(ca[2], none_c, ha)  # hull sources and doublets at the canal
+        _, D_cc = self._block(ca[2], np.arange(m), ca)
         t1 = time.perf_counter()
         sigma = -(hn @ onset)
-        # the closed canal box leaves the canal sources one free mode (the
-        # density with constant potential inside); fix it by sum(a q) = 0,
-        # added to every canal equation (zero at the solution)
+        # Neumann problem in a closed box: phi is fixed up to a constant;
+        # fix it by mean(phi over the canal, area-weighted) = 0, added to
+        # every equation (zero at the solution)
         a = ca[4]
-        A = np.block([[D_hh, S_hh @ V_hc], [Dn_ch, Cn + Sn_ch @ V_hc + np.outer(np.ones(m), a / a.sum())]])
-        rhs = np.concatenate([S_hh @ sigma, Sn_ch @ sigma])
+        fix = np.outer(np.ones(n + m), np.concatenate([np.zeros(n), a / a.sum()]))
+        A = np.block([[D_hh, D_hc], [D_ch, D_cc]]) + fix
+        rhs = np.concatenate([S_hh @ sigma, S_ch @ sigma])
         sol = np.linalg.solve(A, rhs)
-        phi_h, q = sol[:n], sol[n:]
-        phi = phi_h + Sc_hc @ q
+        phi = sol[:n]
         g = self.hull.gradient().apply(phi)
         vt = onset - (hn @ onset)[:, None] * hn
         t2 = time.perf_counter()
@@ -290,5 +438,5 @@ class PanelledCanalSolver:
         self.timings_s["solve"] = self.timings_s.get("solve", 0.0) + (t2 - t1)
         out = FlowSolution(self.mesh, U, phi, vt + g, hc)
         out.canal_mesh = cmesh
-        out.canal_source_m_s = q
+        out.canal_phi_m2_s = sol[n:]
         return out

@@ -1,41 +1,101 @@
-"""Panelled canal (bed and banks as source panels) against the image Green
-function, truncation convergence, and polyline sections."""
+"""Panelled canal (bed, banks and end caps as Morino panels) against the
+image Green function: convergence with graded canal panelling in a
+confined and an open rectangular canal, truncation, the panel bound, and
+polyline sections."""
 import numpy as np
 import pytest
 
-from solvers.errors import InputError
-from solvers.hull.analytic import spheroid
+from solvers.errors import InputError, LimitError
+from solvers.hull.analytic import spheroid, wigley
+from solvers.hull.mesh import Mesh
 from solvers.squat import DoubleBodySolver, RectangularCanal, SectionCanal, make_canal
 from solvers.squat.panelled_canal import PanelledCanalSolver
 
 HULL = spheroid(6.0, 2.0, 8, below_waterline=True)
 
 
+def skewed(mesh: Mesh, lpp_m: float) -> Mesh:
+    """Fore-aft asymmetric hull (beam growing forward): a non-zero yaw
+    moment F6 off the centre line."""
+    v = mesh.vertices.copy()
+    v[:, 1] *= 1.0 + 0.5 * v[:, 0] / lpp_m
+    return Mesh(v, mesh.faces, "skewed " + mesh.name)
+
+
+# strongly confined: 12 m Wigley, draft 1 m, canal 6 m x 1.2 m (0.2 m
+# under the keel, 1.2 m from the hull side to the near wall at 1 m offset)
+CONFINED_HULL = skewed(wigley(12.0, 1.6, 1.0, 1.0, 16, 4, below_waterline=True), 12.0)
+CONFINED = RectangularCanal(6.0, 1.2)
+CONFINED_OFFSET_M = 1.0
+
+
+def rel(f, ref):
+    return np.abs(f - ref) / np.abs(ref)
+
+
+@pytest.fixture(scope="module")
+def confined():
+    ref = DoubleBodySolver(CONFINED_HULL, CONFINED).solve(offset_m=CONFINED_OFFSET_M).forces(1000.0)
+    out = {}
+    for size, ratio in ((1.2, 2.0), (0.6, 1.0)):
+        s = PanelledCanalSolver(CONFINED_HULL, CONFINED, panel_size_m=size, distance_ratio=ratio)
+        out[size] = s.n_canal_panels, s.solve(offset_m=CONFINED_OFFSET_M).forces(1000.0)
+    return ref, out
+
+
+def test_confined_canal_converges_to_the_image_solver(confined):
+    """Measured (docs/validation/panelled_canal.md): coarse 222 canal
+    panels F2 +3.0 %, F3 +1.5 %, F6 +4.0 %; 751 panels +1.1 / +0.4 / +0.8 %."""
+    ref, out = confined
+    (n_c, coarse), (n_f, fine) = out[1.2], out[0.6]
+    assert n_c < n_f <= 1000
+    e_c, e_f = rel(coarse, ref), rel(fine, ref)
+    assert e_f[2] < 0.01  # sinkage force
+    assert e_f[1] < 0.02  # side force toward the near wall
+    assert e_f[5] < 0.02  # yaw moment
+    assert e_f[4] < 0.01  # trim moment
+    for k in (1, 2, 4, 5):  # refining the canal reduces the difference
+        assert e_f[k] < 0.6 * e_c[k]
+    assert ref[1] > 0 and fine[1] > 0  # drawn to the near (port) wall
+
+
 @pytest.fixture(scope="module")
 def rect_results():
     canal = RectangularCanal(30.0, 12.0)
     img = DoubleBodySolver(HULL, canal)
-    pan = PanelledCanalSolver(HULL, canal, panel_size_m=1.5, truncation_lpp=1.5)
+    pan = PanelledCanalSolver(HULL, canal)
     return {y: (img.solve(offset_m=y).forces(1000.0), pan.solve(offset_m=y).forces(1000.0)) for y in (0.0, 8.0)}
 
 
-def test_panelled_and_image_canal_agree(rect_results):
+def test_open_canal_agrees_with_the_image_solver(rect_results):
     for y, (fi, fp) in rect_results.items():
-        assert fp[2] == pytest.approx(fi[2], rel=0.01)  # sinkage force
+        assert fp[2] == pytest.approx(fi[2], rel=2e-3)  # sinkage force
     fi, fp = rect_results[8.0]
-    # bank suction is a small difference of large pressures: the panelled
-    # canal gives it 5-6 % high here and the gap does not close with canal
-    # panels 1.5 -> 1.0 m (open issue, docs/performance.md); the image
-    # solver matches brute-force image sums (test_image_solver_equals_image_sum)
-    assert fp[1] == pytest.approx(fi[1], rel=0.10)
+    assert fp[1] == pytest.approx(fi[1], rel=0.015)  # bank suction (default panelling: -0.6 %)
     assert fi[1] > 0 and fp[1] > 0
 
 
 def test_truncation_converges():
     canal = RectangularCanal(30.0, 12.0)
-    f = [PanelledCanalSolver(HULL, canal, panel_size_m=1.5, truncation_lpp=t).solve(offset_m=4.0).forces(1000.0)[2]
-         for t in (1.5, 3.0)]
-    assert f[1] == pytest.approx(f[0], rel=0.01)
+    f = [PanelledCanalSolver(HULL, canal, truncation_lpp=t).solve(offset_m=8.0).forces(1000.0) for t in (None, 4.5)]
+    assert f[1][2] == pytest.approx(f[0][2], rel=1e-3)
+    assert f[1][1] == pytest.approx(f[0][1], rel=5e-3)
+
+
+def test_canal_panel_bound():
+    # explicit panelling beyond the bound: refused, naming the canal
+    with pytest.raises(LimitError) as e:
+        PanelledCanalSolver(CONFINED_HULL, CONFINED, panel_size_m=0.6, distance_ratio=1.0, max_canal_panels=500)
+    assert e.value.field == "canal" and isinstance(e.value, InputError)
+    # automatic: the grading is coarsened until it fits
+    s = PanelledCanalSolver(CONFINED_HULL, CONFINED, panel_size_m=0.6, max_canal_panels=600)
+    assert s.n_canal_panels <= 600 and s.distance_ratio_used > 1.0
+    # a bound below the coarsest admissible panelling
+    with pytest.raises(LimitError):
+        PanelledCanalSolver(CONFINED_HULL, CONFINED, max_canal_panels=60)
+    with pytest.raises(InputError) as e:
+        PanelledCanalSolver(HULL, RectangularCanal(30.0, 12.0), truncation_lpp=0.4)
+    assert e.value.field == "truncation_lpp"
 
 
 def test_sections_symmetric_and_asymmetric():

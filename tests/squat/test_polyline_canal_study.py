@@ -1,16 +1,15 @@
 """A polyline-section canal (``points_y_z_m``) through ``run_squat_study``:
 the panelled-canal path end to end, on the seed ship at the coarse mesh.
 
-Speed: the canal panel budget is lowered to 1000 for CI (about 1600
-unknowns, ~3 s per offset instead of ~25 s at the default 3000). What that
-costs in accuracy was measured on this very case (MEGA JUMBO, 300 m x
-19.65 m rectangle as a polyline, offset 90 m, against the image Green
-function): sinkage -21 % / -15 % / -13 % and side force -24 % / -15 % /
--13 % at 1000 / 3000 (default) / 4600 canal panels, trim -8 % / -0.3 % /
--0.3 %. The panelled canal under-predicts in confined canals and the gap
-closes only slowly with canal panels (docs/performance.md, Squat); the
-bounds below are those figures at 1000 panels with a few % margin, and
-the sign (never above the exact image result).
+Speed: the canal panel budget is lowered to 1000 for CI (the automatic
+graded panelling is coarsened to fit it; ~2 s per offset). What that costs
+in accuracy was measured on this very case (MEGA JUMBO, 300 m x 19.65 m
+rectangle as a polyline, 1.75 m under the keel, offset 90 m, against the
+image Green function; docs/validation/panelled_canal.md): sinkage
+-1.0 % / -0.6 % / -0.4 %, side force -0.15 % / -0.25 % / -0.2 %, trim
++5.0 % / +1.9 % / +1.2 % at 1000 / 2000 / 3000 (default) canal panels.
+The bounds below are those figures at 1000 panels with about a factor 2
+of margin.
 """
 import math
 
@@ -43,10 +42,10 @@ def test_rectangle_as_polyline_agrees_with_the_image_solver(studies):
     assert "panelled" in rect["method"] and "image" in image["method"]
     assert rect["n_unknowns"] > rect["n_panels"]  # the canal is panelled
     ri, rp = image["results"][0], rect["results"][0]
-    assert 0.75 < rp["sinkage_m"] / ri["sinkage_m"] <= 1.0
-    assert 0.72 < rp["F2_N"] / ri["F2_N"] <= 1.0
-    assert rp["trim_rad"] == pytest.approx(ri["trim_rad"], rel=0.12)
-    assert rp["sinkage_max_m"] < ri["sinkage_max_m"]
+    assert rp["sinkage_m"] == pytest.approx(ri["sinkage_m"], rel=0.02)
+    assert rp["F2_N"] == pytest.approx(ri["F2_N"], rel=0.02)
+    assert rp["trim_rad"] == pytest.approx(ri["trim_rad"], rel=0.10)
+    assert rp["sinkage_max_m"] == pytest.approx(ri["sinkage_max_m"], rel=0.03)
 
 
 def test_sloped_banks_finite_with_suction_toward_the_near_bank(studies):
