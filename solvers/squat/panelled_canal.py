@@ -190,11 +190,16 @@ def canal_cells(points_y_z_m: np.ndarray, hull_points_m: np.ndarray, size_m: flo
     ``distance_ratio`` x the distance of the cell centre to the nearest
     hull point (see the module docstring). Returns the cells and the base
     x stations. Raises LimitError beyond ``max_cells``."""
-    tree = cKDTree(hull_points_m)
-    x = _base_stations(hull_points_m[:, 0].min() - 0.5 * size_m, hull_points_m[:, 0].max() + 0.5 * size_m,
-                       size_m, x_trunc_m)
     a, b = points_y_z_m[:-1], points_y_z_m[1:]
     length = np.hypot(*(b - a).T)
+    x_lo, x_hi = hull_points_m[:, 0].min() - 0.5 * size_m, hull_points_m[:, 0].max() + 0.5 * size_m
+    n_x = math.ceil((x_hi - x_lo) / size_m) + 2 * math.ceil(max(x_trunc_m - x_hi, 0.0) / (MAX_ASPECT * size_m))
+    n_base = n_x * int(np.sum(np.ceil(length / size_m)))
+    if n_base > max_cells:  # before allocating anything
+        raise LimitError("canal", f"base canal panels of {size_m:g} m need at least {n_base} panels, more than "
+                                  f"{max_cells}; use a larger panel_size_m or a shorter truncation_lpp")
+    tree = cKDTree(hull_points_m)
+    x = _base_stations(x_lo, x_hi, size_m, x_trunc_m)
     tangent = (b - a) / length[:, None]
     base = []
     for k, lk in enumerate(length):
@@ -351,6 +356,9 @@ class PanelledCanalSolver:
         if distance_ratio is not None:
             distance_ratio = require_positive_finite("distance_ratio", distance_ratio)
         self.distance_ratio = distance_ratio
+        if max_canal_panels is not None and (isinstance(max_canal_panels, bool) or not float(max_canal_panels).is_integer()
+                                             or max_canal_panels < 1):
+            raise InputError("max_canal_panels", f"must be a positive integer, got {max_canal_panels!r}")
         budget = MAX_CANAL_PANELS if max_canal_panels is None else int(max_canal_panels)
         self.max_canal_panels = min(budget, MAX_PANELS - self.mesh.n_panels)
         if self.max_canal_panels < 1:

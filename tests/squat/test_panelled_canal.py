@@ -93,9 +93,14 @@ def test_canal_panel_bound():
     # a bound below the coarsest admissible panelling
     with pytest.raises(LimitError):
         PanelledCanalSolver(CONFINED_HULL, CONFINED, max_canal_panels=60)
-    with pytest.raises(InputError) as e:
-        PanelledCanalSolver(HULL, RectangularCanal(30.0, 12.0), truncation_lpp=0.4)
-    assert e.value.field == "truncation_lpp"
+    # refused before anything is allocated (1e11 base panels)
+    with pytest.raises(LimitError):
+        PanelledCanalSolver(HULL, RectangularCanal(30.0, 12.0), panel_size_m=1e-4)
+    for kw, field in ((dict(truncation_lpp=0.4), "truncation_lpp"), (dict(max_canal_panels=0), "max_canal_panels"),
+                      (dict(distance_ratio=-1.0), "distance_ratio")):
+        with pytest.raises(InputError) as e:
+            PanelledCanalSolver(HULL, RectangularCanal(30.0, 12.0), **kw)
+        assert e.value.field == field
 
 
 def test_sections_symmetric_and_asymmetric():
