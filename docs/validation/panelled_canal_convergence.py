@@ -26,11 +26,13 @@ NOTES = """## What was wrong, and what changed
 
 Until commit 897971d the canal carried constant **source** panels with a
 zero-normal-flux condition, on uniform panels, truncated at 1.5-2 Lpp. On
-these cases that gave: the spheroid's side force 5-6 % high (1.5 Lpp),
-2 % low at 3 Lpp and beyond (truncation was half of it); the seed ship's
-sinkage 21 / 15 / 13 % low at 1000 / 3000 / 4600 canal panels; the
-confined Wigley's sinkage force 15-21 % low, and *lower* with a longer
-canal (truncation 1 -> 2 Lpp: 14.9 -> 17.5 %). That last symptom is the
+these cases that gave: the (unskewed) spheroid's side force 5-6 % high at
+1.5 Lpp truncation but 2 % low at 3 and 6 Lpp (the truncation was most of
+that error); the seed ship's sinkage 21 / 15 / 13 % low at 1000 / 3000 /
+4600 canal panels (docs/performance.md before this change); the confined
+Wigley's sinkage force 15-21 % low (sources on this version's graded
+panels), and *lower* with a longer canal (truncation 1 -> 2 Lpp:
+14.9 -> 17.5 %), not closing with finer bed panels. That last symptom is the
 cause: in a canal the perturbation tends to different constants far
 ahead of and behind the ship (the blockage step). A source sheet holds a
 constant potential inside only through its capacitance, a weak mode
@@ -50,8 +52,8 @@ beyond the hull's ends, closed by end caps.
 ## Reading the tables
 
 * Refining the canal (base size and ratio halved together) reduces every
-  difference; F3 and F5 about 4x per step (first to second order), F2
-  and F6 more slowly on the 16 x 4 hull.
+  difference; F3 and F5 about 3-4x per step, F2 and F6 more slowly on
+  the 16 x 4 hull.
 * The floor on the 16 x 4 Wigley (F2 +0.4 to +0.8 % however fine the
   canal: uniform 0.15 m, 6632 panels, still +0.73 %) is not the canal:
   with the hull refined to 32 x 8 the same canal levels give
