@@ -88,7 +88,6 @@ def sample_states(model, sea, duration_s, dt_s, n_states=40):
               stepper.work_arrays(model, waves))
     y = np.zeros(12 + dyn.n_rad + 1)
     y[:3] = model.rest_position_m
-    accel = np.zeros(6)
     n_steps = int(round(duration_s / dt_s))
     chunk = max(1, n_steps // n_states)
     out = (np.empty(n_steps + 1), np.empty((n_steps + 1, 6)), np.empty(n_steps + 1), np.empty(n_steps + 1),
@@ -97,8 +96,8 @@ def sample_states(model, sea, duration_s, dt_s, n_states=40):
     k_out, fail_t, cap_t = 1, math.nan, math.nan
     for first in range(1, n_steps + 1, chunk):
         status, step, k_out, fail_t, cap_t = stepper.run_steps(
-            y, accel, first, min(n_steps, first + chunk - 1), dt_s, 1, True, True, *arrays, k_out, fail_t, cap_t, *out)
-        states.append((step * dt_s, y.copy(), accel.copy()))
+            y, first, min(n_steps, first + chunk - 1), dt_s, 1, True, True, *arrays, k_out, fail_t, cap_t, *out)
+        states.append((step * dt_s, y.copy()))
         if status != stepper.STATUS_RUNNING:
             break
     return arrays, states
@@ -136,23 +135,24 @@ def term_split(arrays, states, reps=20):
         return f
 
     @njit
-    def deck_loop(n, t, y, accel, m0, coef0, sea, ship):
+    def deck_loop(n, t, y, m0, coef0, sea, ship):
         rot = stepper._rotation(y[3], y[4], y[5])
         pos = y[:3].copy()
         amp = sea.amp * stepper._ramp(t, sea.ramp_s)
         f = np.zeros(6)
+        m_deck = np.empty((6, 6))
         v = 0.0
         for i in range(n):
-            v += stepper.water_on_deck(t, y, max(y[y.shape[0] - 1], 0.0), pos, rot, amp, accel, m0, coef0, sea,
-                                       ship, f)
+            v += stepper.water_on_deck(t, y, max(y[y.shape[0] - 1], 0.0), pos, rot, amp, m0, coef0, sea,
+                                       ship, f, m_deck)
         return v
 
     @njit
-    def derivative_loop(n, t, y, accel, sea, ship, work):
+    def derivative_loop(n, t, y, sea, ship, work):
         out = np.empty(y.shape[0])
         for i in range(n):
             work.cache_key[0] = np.nan
-            stepper.derivative(t, y, accel, sea, ship, work, out)
+            stepper.derivative(t, y, sea, ship, work, out)
         return out
 
     sea, ship, work = arrays
@@ -164,14 +164,14 @@ def term_split(arrays, states, reps=20):
         r = fn(reps, *a)
         return (time.process_time() - t0) / reps, r
 
-    for t, y, accel in states:
+    for t, y in states:
         c, (m0, coef0) = timed(fk_loop, t, y, sea, ship, work)
         cost["froude_krylov"] += c
         cost["diffraction"] += timed(diffraction_loop, t, sea)[0]
         cost["radiation"] += timed(radiation_loop, y, ship)[0]
         if ship.has_deck:
-            cost["water_on_deck"] += timed(deck_loop, t, y, accel, m0, coef0, sea, ship)[0]
-        cost["derivative"] += timed(derivative_loop, t, y, accel, sea, ship, work)[0]
+            cost["water_on_deck"] += timed(deck_loop, t, y, m0, coef0, sea, ship)[0]
+        cost["derivative"] += timed(derivative_loop, t, y, sea, ship, work)[0]
     return {k: v / len(states) for k, v in cost.items()}
 
 

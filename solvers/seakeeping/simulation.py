@@ -161,7 +161,6 @@ class _Dynamics:
         self.full_amp = waves.amp.copy()
         self.dc = diffraction_coefficients  # (N, 6) complex or None
         self.ramp_s = ramp_s
-        self.accel_prev = np.zeros(6)
         n_rad = model.radiation.n_states if model.radiation is not None else 0
         self.n_rad = n_rad
         self.weight = np.array([0.0, 0.0, -model.mass.mass_kg * model.g_m_s2, 0.0, 0.0, 0.0])
@@ -201,8 +200,9 @@ class _Dynamics:
             dz = m.radiation.state_derivative(zr, nu)
         t3 = clock()
         dvol = 0.0
+        m_deck = None
         if m.deck is not None:  # inflow at the level clipped by the spill level, then Buchner's loads
-            dvol, fd = m.deck.rate_and_loads(vol, pos, rot, nu, self.accel_prev, self.outside_level(t))
+            dvol, fd, m_deck = m.deck.rate_and_loads(vol, pos, rot, nu, self.outside_level(t))
             f += fd
         t4 = clock()
         if self.external is not None:
@@ -214,6 +214,8 @@ class _Dynamics:
         f[:2] -= m._k_track * d + m._c_track * nu[:2]
         mass = self.mass_fixed.copy()  # M_rb translational block + A_inf; the rotated inertia added here
         mass[3:, 3:] += rot @ m.mass.inertia_kg_m2 @ rot.T
+        if m_deck is not None:  # the deck water's vertical inertia (Buchner's rho a_v h, implicit)
+            mass += m_deck
         acc = np.linalg.solve(mass, f)
         out = np.empty_like(y)
         out[:6] = nu
@@ -315,12 +317,11 @@ def simulate(model: SeakeepingModel, realisation=None, *, duration_s: float, dt_
     t = 0.0
     failure_roll = model.stability_failure_roll_rad
     for step in range(1, n_steps + 1):
-        k1, a1 = dyn.derivative(t, y)
+        k1, _ = dyn.derivative(t, y)
         k2, _ = dyn.derivative(t + dt / 2, y + dt / 2 * k1)
         k3, _ = dyn.derivative(t + dt / 2, y + dt / 2 * k2)
         k4, _ = dyn.derivative(t + dt, y + dt * k3)
         y = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        dyn.accel_prev = a1
         t = step * dt
         if model.deck is not None:
             y[-1] = _spill(model.deck, y)
@@ -356,7 +357,6 @@ def _simulate_compiled(model, dyn, waves, dc, y, n_steps, dt, dur, output_every,
     ship = stepper.ship_arrays(model, dyn.mass_fixed, float(dyn.weight[2]))
     work = stepper.work_arrays(model, waves)
     y = np.ascontiguousarray(y, dtype=float)
-    accel_prev = np.zeros(6)
     stepper._record(0, 0.0, y, sea, ship, has_sea, t_out, mot, zeta, vol, rel, 0, np.zeros((0, sea.taylor.shape[1])))
     k_out, fail_t, cap_t = 1, math.nan, math.nan
     chunk = progress_every if progress is not None else n_steps
@@ -366,7 +366,7 @@ def _simulate_compiled(model, dyn, waves, dc, y, n_steps, dt, dur, output_every,
     while first <= n_steps:
         last = min(n_steps, first + chunk - 1)
         status, step, k_out, fail_t, cap_t = stepper.run_steps(
-            y, accel_prev, first, last, dt, output_every, stop_at_capsize, has_sea, sea, ship, work, k_out, fail_t,
+            y, first, last, dt, output_every, stop_at_capsize, has_sea, sea, ship, work, k_out, fail_t,
             cap_t, t_out, mot, zeta, vol, rel)
         if status == stepper.STATUS_DIVERGED:
             raise FloatingPointError(f"the motion diverged at t = {step * dt:.3f} s (dt_s too large?)")

@@ -270,8 +270,9 @@ def radiation(y, ship, f, dz):
 
 
 @njit(cache=True)
-def water_on_deck(t, y, vol, pos, rot, amp, accel_prev, m0, coef0, sea, ship, f):
-    """Add the deck water's load to ``f`` and return dV/dt: the sea level at the openings
+def water_on_deck(t, y, vol, pos, rot, amp, m0, coef0, sea, ship, f, m_deck):
+    """Add the deck water's load to ``f``, its vertical inertia into ``m_deck`` (6, 6), and
+    return dV/dt: the sea level at the openings
     from the row-0 coefficients ``coef0`` of the hull evaluation at the same instant when
     they cover the openings (as ``WaveField.elevation``), else afresh."""
     pts = _place(ship.open_body, pos, rot)
@@ -287,9 +288,9 @@ def water_on_deck(t, y, vol, pos, rot, amp, accel_prev, m0, coef0, sea, ship, f)
     for a in range(6):
         nu[a] = y[6 + a]
     fd = np.empty(6)
-    dvol = _deck_rate_and_loads(vol, pos, rot, nu, accel_prev, ship.deck_centres, ship.deck_area,
+    dvol = _deck_rate_and_loads(vol, pos, rot, nu, ship.deck_centres, ship.deck_area,
                                 np.ascontiguousarray(pts[:, 2]), zeta, ship.open_w, ship.open_h, ship.open_cd,
-                                ship.open_nr, ship.n_top, ship.deck_rho, ship.deck_g, fd)
+                                ship.open_nr, ship.n_top, ship.deck_rho, ship.deck_g, fd, m_deck)
     for d in range(6):
         f[d] += fd[d]
     return dvol
@@ -306,18 +307,18 @@ def _rir(rot, inertia, a, b):
 
 
 @njit(cache=True)
-def derivative(t, y, accel_prev, sea, ship, work, out):
+def derivative(t, y, sea, ship, work, out):
     """dy/dt into ``out`` and the acceleration nu' (6,) returned; the compiled
     ``simulation._Dynamics.derivative`` (same terms in the same order).
 
     y = [eta (6), nu (6), radiation states (n), deck water volume]."""
     f_diff = np.zeros(6)
     diffraction(t, _ramp(t, sea.ramp_s), sea, f_diff)
-    return _derivative(t, y, accel_prev, f_diff, sea, ship, work, out)[0]
+    return _derivative(t, y, f_diff, sea, ship, work, out)[0]
 
 
 @njit(cache=True)
-def _derivative(t, y, accel_prev, f_diff, sea, ship, work, out):
+def _derivative(t, y, f_diff, sea, ship, work, out):
     """:func:`derivative` with the ramped diffraction force ``f_diff`` (6,) at t given (it
     depends on t only, so RK4's two mid-step stages share it); returns (acc, m0, row-0
     coefficients of the hull evaluation)."""
@@ -340,8 +341,9 @@ def _derivative(t, y, accel_prev, f_diff, sea, ship, work, out):
     dz = np.zeros(n_rad)
     radiation(y, ship, f, dz)
     dvol = 0.0
+    m_deck = np.empty((6, 6))
     if ship.has_deck:
-        dvol = water_on_deck(t, y, vol, pos, rot, amp, accel_prev, m0, coef0, sea, ship, f)
+        dvol = water_on_deck(t, y, vol, pos, rot, amp, m0, coef0, sea, ship, f, m_deck)
     # viscous roll damping, course keeping
     f[3] -= ship.roll_b1 * y[9] + ship.roll_b2 * abs(y[9]) * y[9]
     f[5] -= ship.k_yaw * y[5] + ship.c_yaw * y[11]
@@ -351,6 +353,10 @@ def _derivative(t, y, accel_prev, f_diff, sea, ship, work, out):
     for a in range(3):
         for b in range(3):
             mass[3 + a, 3 + b] += _rir(rot, ship.inertia, a, b)
+    if ship.has_deck:  # the deck water's vertical inertia (Buchner's rho a_v h, implicit)
+        for a in range(6):
+            for b in range(6):
+                mass[a, b] += m_deck[a, b]
     acc = np.linalg.solve(mass, f)
     for a in range(6):
         out[a] = y[6 + a]
@@ -429,10 +435,10 @@ def _record(k, t, y, sea, ship, has_sea, t_out, mot, zeta, vol, rel, m0, coef0):
 
 
 @njit(cache=True)
-def run_steps(y, accel_prev, first_step, last_step, dt, output_every, stop_at_capsize, has_sea, sea, ship, work,
+def run_steps(y, first_step, last_step, dt, output_every, stop_at_capsize, has_sea, sea, ship, work,
               k_out, fail_t, cap_t, t_out, mot, zeta, vol, rel):
     """RK4 steps ``first_step``..``last_step`` (inclusive) from state ``y`` (updated in place,
-    with ``accel_prev``), as the loop of ``simulate``: spill, finiteness, events, records.
+), as the loop of ``simulate``: spill, finiteness, events, records.
 
     Returns (status, last step done, k_out, fail_t, cap_t); events not yet
     seen are NaN. Status 1: capsized and stopped; 2: the state is not finite."""
@@ -461,12 +467,11 @@ def run_steps(y, accel_prev, first_step, last_step, dt, output_every, stop_at_ca
         fd4[:] = 0.0
         t_fd4 = t + dt
         diffraction(t_fd4, _ramp(t_fd4, sea.ramp_s), sea, fd4)
-        a1 = _derivative(t, y, accel_prev, fd1, sea, ship, work, k1)[0]
-        _derivative(t + dt / 2, y + dt / 2 * k1, accel_prev, fd2, sea, ship, work, k2)
-        _derivative(t + dt / 2, y + dt / 2 * k2, accel_prev, fd2, sea, ship, work, k3)
-        _, m0, coef0 = _derivative(t_fd4, y + dt * k3, accel_prev, fd4, sea, ship, work, k4)
+        _derivative(t, y, fd1, sea, ship, work, k1)
+        _derivative(t + dt / 2, y + dt / 2 * k1, fd2, sea, ship, work, k2)
+        _derivative(t + dt / 2, y + dt / 2 * k2, fd2, sea, ship, work, k3)
+        _, m0, coef0 = _derivative(t_fd4, y + dt * k3, fd4, sea, ship, work, k4)
         y[:] = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        accel_prev[:] = a1
         t = step * dt
         if ship.has_deck:
             y[n - 1] = _spill(y, ship)

@@ -3,8 +3,16 @@
 State: the volume of water on deck V (m^3). Its surface is a horizontal
 plane in the seakeeping frame at the level l for which the water over the
 deck panels holds V; it is clipped at the lowest point of the bulwark top
-(the excess spills at once). Sloshing (water moving relative to the deck)
-is neglected, as in the paper.
+(the excess spills at once: the engine clips V to the capacity after each
+step, and within a step the weirs and the pressures see the clipped plane).
+Sloshing (water moving relative to the deck) is neglected, as in the paper.
+
+The rate dh/dt in Buchner's pressure comes from the volume balance
+dl/dt = (dV/dt + sum S_z w) / sum S_z over the wetted panels, also while
+the plane is clipped. (Pinning l to the lowest bulwark-top point instead
+makes dh/dt jump when the deck fills; that jump amplified round-off so much
+that the engine's two loops, 1e-13 apart per evaluation, parted within 20 s
+of a test run, and it left the step study unconverged.)
 
 Flow (positive into the deck), per bulwark segment of length b and per
 freeing port, driven by the outside wave level zeta at the opening and the
@@ -31,8 +39,12 @@ w and a_v the panel's vertical velocity and acceleration in the seakeeping
 frame; F = -sum p S_z e_z, M = sum (c - G) x F (generalised normals, the
 vertical component only: the horizontal pressure on a tilted deck is
 balanced by the unpanelled inner bulwark faces). The
-acceleration is the body's from the previous time step (an explicit lag of
-one step; the step study in the tests covers it).
+term rho a_v h is linear in the body's acceleration: the engine moves it to
+the left-hand side as the deck water's vertical inertia M_d = sum rho h S_z
+e e^T (e = (0, 0, 1, y, -x, 0) for a panel at (x, y) from G), added to the
+mass matrix, so it is implicit. (It used to be the previous step's
+acceleration, an explicit lag that made the whole integration first-order in
+dt: the error at 0.05 s was 100 times that without deck water.)
 
 A hull with no bulwark is the limit of zero bulwark height: the deck edge
 is the weir, so water drains over it.
@@ -165,8 +177,11 @@ class DeckModel:
         return total
 
     # ------------------------------------------------------------------ both, compiled
-    def rate_and_loads(self, volume_m3: float, position_m, rotation, velocity, accel_prev, outside_level):
-        """dV/dt (m^3/s) and the (6,) load of :meth:`loads`, as the engine needs them per evaluation.
+    def rate_and_loads(self, volume_m3: float, position_m, rotation, velocity, outside_level):
+        """dV/dt (m^3/s), the (6,) load of :meth:`loads` without its acceleration term, and
+        the deck water's (6, 6) vertical inertia M_d (kg, kg m, kg m^2), as the engine needs
+        them per evaluation: the load at a body acceleration a is ``load - M_d @ a``, so the
+        engine adds M_d to its mass matrix (the acceleration term is implicit, not lagged).
 
         The same as ``inflow`` at the level of ``volume_m3`` clipped at the
         spill level (zero outflow from an empty deck) followed by ``loads``,
@@ -177,21 +192,26 @@ class DeckModel:
         pts = _place(self._open_body, pos, rot)
         zeta = np.ascontiguousarray(outside_level(pts), dtype=float)
         out = np.empty(6)
+        mass = np.empty((6, 6))
         dvol = _deck_rate_and_loads(float(volume_m3), pos, rot, np.ascontiguousarray(velocity, dtype=float),
-                                    np.ascontiguousarray(accel_prev, dtype=float), self._centers, self._area_vec,
+                                    self._centers, self._area_vec,
                                     np.ascontiguousarray(pts[:, 2]), zeta, self._open_w, self._open_h, self._open_cd,
-                                    self._open_nr, len(self.bulwark_top), self.rho_kg_m3, self.g_m_s2, out)
-        return dvol, out
+                                    self._open_nr, len(self.bulwark_top), self.rho_kg_m3, self.g_m_s2, out, mass)
+        return dvol, out, mass
 
     # ------------------------------------------------------------------ loads
-    def loads(self, volume_m3: float, dvolume_dt: float, position_m, rotation, velocity, accel_prev):
+    def loads(self, volume_m3: float, dvolume_dt: float, position_m, rotation, velocity, acceleration):
         """(6,) force and moment about G of the water on deck, and the level and wetted area.
 
-        ``velocity`` (6,) and ``accel_prev`` (6,): translational and angular
-        (Euler-rate) velocity and acceleration of G in the seakeeping frame."""
+        ``velocity`` (6,) and ``acceleration`` (6,): translational and angular
+        (Euler-rate) velocity and acceleration of G in the seakeeping frame.
+        (The engine does not call this: it takes the acceleration term as an
+        inertia, :meth:`rate_and_loads`.)"""
         centers, areas = self.deck_state(position_m, rotation)
         area_h = np.abs(areas[:, 2])
         level = self.level_for_volume(centers[:, 2], area_h, volume_m3)
+        tops = self._top_pts @ rotation.T + position_m
+        level = min(level, float(np.min(tops[:, 2])))  # the plane is clipped at the lowest bulwark top
         depth = np.maximum(level - centers[:, 2], 0.0)
         out = np.zeros(6)
         wet = depth > 0.0
@@ -200,9 +220,9 @@ class DeckModel:
         r = centers[wet] - position_m
         omega = velocity[3:]
         w = velocity[2] + np.cross(omega, r)[:, 2]
-        a_v = accel_prev[2] + np.cross(accel_prev[3:], r)[:, 2]
+        a_v = acceleration[2] + np.cross(acceleration[3:], r)[:, 2]
         a_wet = area_h[wet]
-        dlevel = (dvolume_dt + np.sum(a_wet * w)) / np.sum(a_wet)
+        dlevel = (dvolume_dt + np.sum(a_wet * w)) / np.sum(a_wet)  # the volume balance, clipped or not
         dh = dlevel - w
         rho = self.rho_kg_m3
         p = rho * w * dh + rho * (self.g_m_s2 + a_v) * depth[wet]
@@ -273,12 +293,16 @@ def _place(points_body, position_m, rotation):
 
 
 @njit(cache=True)
-def _deck_rate_and_loads(volume_m3, position_m, rotation, velocity, accel_prev, centres_body, area_body,
-                         openings_z, zeta, width, height, cd, non_return, n_top, rho, g, out):
-    """dV/dt and the (6,) deck-water load (into ``out``) as the engine's derivative evaluates them.
+def _deck_rate_and_loads(volume_m3, position_m, rotation, velocity, centres_body, area_body,
+                         openings_z, zeta, width, height, cd, non_return, n_top, rho, g, out, out_mass):
+    """dV/dt, the (6,) deck-water load without its acceleration term (into ``out``) and the
+    deck water's (6, 6) vertical inertia (into ``out_mass``), as the engine's derivative
+    evaluates them: the full load at a body acceleration a is ``out - out_mass @ a``.
 
     ``openings_z`` (n,) sill/crest heights of the bulwark-top segments (first
-    ``n_top``) and ports in the seakeeping frame, ``zeta`` the sea level there."""
+    ``n_top``) and ports in the seakeeping frame, ``zeta`` the sea level there.
+    The water plane is clipped at the lowest bulwark-top point (physics.md):
+    the depths are measured from the clipped plane."""
     n = centres_body.shape[0]
     zc = np.empty(n)
     ah = np.empty(n)
@@ -306,13 +330,15 @@ def _deck_rate_and_loads(volume_m3, position_m, rotation, velocity, accel_prev, 
         total = 0.0
     for i in range(6):
         out[i] = 0.0
+        for k in range(6):
+            out_mass[i, k] = 0.0
     if vol <= 0.0:
         return total
     # Buchner's pressure on the wetted deck panels (vertical component only; see loads)
     sum_a = 0.0
     sum_aw = 0.0
     for j in range(n):
-        if level_free - zc[j] > 0.0:
+        if level - zc[j] > 0.0:
             rx = rotation[0, 0] * centres_body[j, 0] + rotation[0, 1] * centres_body[j, 1] + rotation[0, 2] * centres_body[j, 2]
             ry = rotation[1, 0] * centres_body[j, 0] + rotation[1, 1] * centres_body[j, 1] + rotation[1, 2] * centres_body[j, 2]
             w = velocity[2] + velocity[3] * ry - velocity[4] * rx
@@ -320,19 +346,32 @@ def _deck_rate_and_loads(volume_m3, position_m, rotation, velocity, accel_prev, 
             sum_aw += ah[j] * w
     if sum_a <= 0.0:
         return total
+    # dh/dt from the volume balance, also while the plane is clipped (see the module docstring)
     dlevel = (total + sum_aw) / sum_a
     for j in range(n):
-        depth = level_free - zc[j]
+        depth = level - zc[j]
         if depth > 0.0:
             rx = rotation[0, 0] * centres_body[j, 0] + rotation[0, 1] * centres_body[j, 1] + rotation[0, 2] * centres_body[j, 2]
             ry = rotation[1, 0] * centres_body[j, 0] + rotation[1, 1] * centres_body[j, 1] + rotation[1, 2] * centres_body[j, 2]
             w = velocity[2] + velocity[3] * ry - velocity[4] * rx
-            a_v = accel_prev[2] + accel_prev[3] * ry - accel_prev[4] * rx
-            p = rho * w * (dlevel - w) + rho * (g + a_v) * depth
+            p = rho * w * (dlevel - w) + rho * g * depth
             fz = -p * az[j]
             out[2] += fz
             out[3] += ry * fz
             out[4] -= rx * fz
+            # rho a_v h, a_v = a_z + a_roll ry - a_pitch rx: -m_j e e^T a, e = (0, 0, 1, ry, -rx, 0)
+            m_j = rho * depth * az[j]
+            e3 = ry
+            e4 = -rx
+            out_mass[2, 2] += m_j
+            out_mass[2, 3] += m_j * e3
+            out_mass[2, 4] += m_j * e4
+            out_mass[3, 3] += m_j * e3 * e3
+            out_mass[3, 4] += m_j * e3 * e4
+            out_mass[4, 4] += m_j * e4 * e4
+    out_mass[3, 2] = out_mass[2, 3]
+    out_mass[4, 2] = out_mass[2, 4]
+    out_mass[4, 3] = out_mass[3, 4]
     return total
 
 

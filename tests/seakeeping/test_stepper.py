@@ -71,12 +71,10 @@ def test_compiled_derivative_equals_the_python_one_on_random_states(model, sea):
         y[6:12] = rng.normal(0, [0.5, 0.5, 0.8, 0.3, 0.1, 0.1])
         y[12:-1] = rng.normal(0, 0.3, n - 13)
         y[-1] = rng.choice([0.0, rng.uniform(0, 5), rng.uniform(5, 30)])
-        accel = rng.normal(0, 1.0, 6)
         t = float(rng.choice([rng.uniform(0, 20), rng.uniform(20, 200)]))  # in and after the ramp
-        dyn.accel_prev = accel.copy()
         ref, acc_ref = dyn.derivative(t, y)
         out = np.empty(n)
-        acc = stepper.derivative(t, y, accel, *arrays, out)
+        acc = stepper.derivative(t, y, *arrays, out)
         wet_deck += y[-1] > 0 and ref[-1] != 0
         scale = np.abs(ref).max()
         np.testing.assert_allclose(out, ref, rtol=1e-11, atol=1e-12 * scale)
@@ -144,11 +142,10 @@ def test_row0_cache_reuse_gives_the_same_numbers(model, sea):
     y2 = y.copy()
     y2[2] += 0.05
     # heave only: the panel centres keep their abscissae along the waves, so their columns (a cache hit)
-    accel = np.zeros(6)
     first, again, fresh = np.empty(n), np.empty(n), np.empty(n)
-    stepper.derivative(57.3, y, accel, sea_a, ship_a, work, first)
+    stepper.derivative(57.3, y, sea_a, ship_a, work, first)
     assert work.cache_key[0] == 57.3
-    stepper.derivative(57.3, y2, accel, sea_a, ship_a, work, again)
+    stepper.derivative(57.3, y2, sea_a, ship_a, work, again)
     work.cache_key[0] = np.nan
-    stepper.derivative(57.3, y2, accel, sea_a, ship_a, work, fresh)
+    stepper.derivative(57.3, y2, sea_a, ship_a, work, fresh)
     assert np.array_equal(again, fresh) and not np.array_equal(again, first)

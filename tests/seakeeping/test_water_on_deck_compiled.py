@@ -53,7 +53,12 @@ def test_compiled_rate_and_loads_equal_the_methods(deck, seed):
             return base + amp * np.cos(kx * pts[:, 0] + 0.3 * pts[:, 1] + ph)
 
         dv_ref, f_ref = reference(deck, vol, pos, rot, nu, acc, outside)
-        dv, f = deck.rate_and_loads(vol, pos, rot, nu, acc, outside)
+        dv, f, m_deck = deck.rate_and_loads(vol, pos, rot, nu, outside)
         assert dv == pytest.approx(dv_ref, rel=1e-12, abs=1e-12)
         scale = 1025 * 9.81 * max(vol, 1.0)
-        np.testing.assert_allclose(f, f_ref, rtol=0, atol=1e-10 * scale * L)
+        # the acceleration term, taken by the engine as an inertia, gives the method's load back
+        np.testing.assert_allclose(f - m_deck @ acc, f_ref, rtol=0, atol=1e-10 * scale * L)
+        np.testing.assert_array_equal(m_deck, m_deck.T)
+        assert np.all(np.linalg.eigvalsh(m_deck) >= -1e-9 * max(np.abs(m_deck).max(), 1.0))
+        if vol == 0.0:
+            assert not m_deck.any()
