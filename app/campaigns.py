@@ -14,7 +14,7 @@ Time limits (seconds), derived from the campaign:
   (hard = soft + 30 s). ``REALISATION_S_PER_SIMULATED_S`` = 2: the engine may
   run at half real time; measured 5 to 15 times real time on the test
   settings (600 panels, no hydrodynamics, dt 0.1 s) and about 2 times on the
-  paper's (1200 panels, hydrodynamics, dt 0.05 s), so the limit catches a
+  paper's (1200 panels, hydrodynamics) at dt 0.05 s (2.5 times the steps of the default 0.125 s), so the limit catches a
   runaway, it is not an estimate. The base covers interpreter start, model
   build and numba compilation in a fresh pool process.
 * the job (``jobs.time_limit_s``: the coordinator task's limit and the

@@ -6,7 +6,7 @@ Runs one realisation of fishing-24 at 6 kn, KG 2.24 m, North Sea (Hs 5 m,
 Tz 7 s) in bow-quartering seas (150 deg: water on deck), with the full
 non-linear Froude-Krylov integral and water on deck, at the default hull
 mesh (the campaigns' ``hull_panels`` 1200, ``wetted_panels`` 500) and step
-(RK4, 0.05 s), the default 200 wave components (random frequencies in their
+(RK4, 0.125 s: ``simulation.DEFAULT_DT_S``), the default 200 wave components (random frequencies in their
 bands: the record does not repeat), seed 11, and prints:
 
 * the real-time factor (simulated s per wall s, one core) on wall time and
@@ -43,7 +43,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from solvers.seakeeping import build_model  # noqa: E402
-from solvers.seakeeping.simulation import simulate  # noqa: E402
+from solvers.seakeeping.simulation import DEFAULT_DT_S, simulate  # noqa: E402
 from solvers.waves import ITTCSpectrum, realise  # noqa: E402
 
 
@@ -200,7 +200,7 @@ def main() -> int:
     ap.add_argument("--duration-s", type=float, default=1000.0)
     ap.add_argument("--components", type=int, default=DEFAULT_COMPONENTS,
                     help=f"wave components (default {DEFAULT_COMPONENTS}, the engine's default)")
-    ap.add_argument("--dt-s", type=float, default=0.05)
+    ap.add_argument("--dt-s", type=float, default=DEFAULT_DT_S, help=f"RK4 step (default {DEFAULT_DT_S:g} s)")
     ap.add_argument("--no-hydrodynamics", action="store_true")
     ap.add_argument("--step-study", action="store_true",
                     help="compare roll/heave rms and extremes at dt, dt/2 and 2 dt instead of timing")

@@ -42,7 +42,7 @@ def register(sub) -> None:
     r.add_argument("--heading-deg", type=float, required=True, help="0 following, 90 beam, 180 head seas")
     r.add_argument("--duration-s", type=float, default=1000.0)
     r.add_argument("--seed", type=int, required=True)
-    r.add_argument("--dt-s", type=float, default=0.05)
+    r.add_argument("--dt-s", type=float, default=None, help="RK4 step (s; default the engine's, 0.125 s)")
     r.add_argument("--components", type=int, default=None,
                    help="wave components (default 200, random frequencies in their bands; at least 16)")
     r.add_argument("--timeseries", type=Path, help="write the time series to this CSV file")
@@ -87,9 +87,10 @@ def _run(args) -> int:
     def progress(t_s, duration_s):
         bar.show(t_s, f"seakeeping: simulated {t_s:.0f}/{duration_s:g} s")
 
+    step = {} if args.dt_s is None else {"dt_s": args.dt_s}  # None: the engine's default step
     result, stats = run_realisation(model, hs_m=args.hs_m, tz_s=args.tz_s, heading_rad=heading,
-                                    duration_s=args.duration_s, seed=args.seed, dt_s=args.dt_s,
-                                    progress=progress if bar else None, n_components=args.components)
+                                    duration_s=args.duration_s, seed=args.seed,
+                                    progress=progress if bar else None, n_components=args.components, **step)
     if bar:
         end = " (stopped: capsized)" if result.capsized else ""
         bar.show(bar.total, f"seakeeping: simulated {result.t_s[-1]:.0f}/{args.duration_s:g} s{end}")

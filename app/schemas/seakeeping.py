@@ -24,7 +24,7 @@ EXAMPLE_CAMPAIGN: dict[str, Any] = {
     "realisations_per_cell": 2,
     "duration_s": 1000,
     "seed": 20061,
-    "options": {"dt_s": 0.05, "hull_panels": 1200, "wetted_panels": 500, "hydrodynamics": True},
+    "options": {"dt_s": 0.125, "hull_panels": 1200, "wetted_panels": 500, "hydrodynamics": True},
     "criteria": {"roll_limit_deg": 40, "vm_limit_m3": 20, "zr_limit_m": 2.0, "capsize_probability_limit": 0.01},
 }
 

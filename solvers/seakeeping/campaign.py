@@ -9,7 +9,7 @@ key)::
                                              {"tz_s": 6, "hs_m_range": [2, 4, 1]}],
      "headings_deg": [0, 30, 60, 90, 120, 150, 180],
      "realisations_per_cell": 1, "duration_s": 1000, "seed": 20061,
-     "options": {"dt_s": 0.05, "hull_panels": 1200, "wetted_panels": 500, "hydrodynamics": true},
+     "options": {"dt_s": 0.125, "hull_panels": 1200, "wetted_panels": 500, "hydrodynamics": true},
      "criteria": {"roll_limit_deg": 40, "vm_limit_m3": 20, "zr_limit_m": 2.0,
                   "capsize_probability_limit": 0.01, "exposure_s": 10800, "risk": 0.01}}
 
@@ -44,6 +44,7 @@ import numpy as np
 from ..jsonfile import read_json_object
 from ..errors import InputError, LimitError
 from ..stats.extremes import HOURS_3_S
+from .simulation import DEFAULT_DT_S
 
 KNOT_M_S = 1852.0 / 3600.0
 
@@ -61,7 +62,7 @@ RAMP_S = 20.0  # wave ramp-in of run_realisation (discarded by the statistics)
 TOP_KEYS = {"name", "description", "vessel", "speed_kn", "loadings_kg_m", "sea_states", "tables", "headings_deg",
             "realisations_per_cell", "duration_s", "seed", "options", "criteria"}
 TABLE_KEYS = {"name", "loadings_kg_m", "sea_states"}
-OPTION_DEFAULTS = {"dt_s": 0.05, "hull_panels": 1200, "wetted_panels": 500, "hydrodynamics": True,
+OPTION_DEFAULTS = {"dt_s": DEFAULT_DT_S, "hull_panels": 1200, "wetted_panels": 500, "hydrodynamics": True,
                    "n_wave_components": 200}
 CRITERIA_KEYS = {"roll_limit_deg", "vm_limit_m3", "zr_limit_m", "capsize_probability_limit",
                  "stability_failure_probability_limit", "exposure_s", "risk", "confidence"}

@@ -202,6 +202,13 @@ class RadiationModel:
             self.c[p.i, k : k + o] = p.model.c
             k += o
 
+    @property
+    def fastest_pole_rad_s(self) -> float:
+        """Largest |eigenvalue| of the state matrix (rad/s; 0 without states): what an
+        explicit time step must resolve (each pair's block, so cheap)."""
+        return max((float(np.max(np.abs(np.linalg.eigvals(p.model.a)))) for p in self.pairs if p.model.order),
+                   default=0.0)
+
     def state_derivative(self, state: np.ndarray, velocity: np.ndarray) -> np.ndarray:
         """dz/dt for body velocities (6,) in the dof frame."""
         return self.a @ state + self.b @ velocity

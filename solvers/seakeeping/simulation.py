@@ -52,6 +52,15 @@ from .rigid_body import MassProperties, rotation_matrix
 from .water_on_deck import DeckModel
 
 MAX_STEPS = 2_000_000  # a worker never runs an unbounded loop
+DEFAULT_DT_S = 0.125
+"""The engine's default RK4 step (s). Step study (docs/performance.md, "Step
+size"; fishing-24 with water on deck, 300 s and 1000 s, against 0.0125 s):
+roll and heave rms within 0.1 %, roll and deck-water maxima within 0.5 %,
+record variances within 0.2 %; 0.25 s fails (3.5 % in the roll variance).
+A binary fraction, so step times t = n dt are exact."""
+RK4_MAX_LAMBDA_DT = 2.5
+"""Largest |lambda| dt accepted for the radiation states (RK4 is stable on the
+negative real axis up to 2.785 and on the imaginary axis up to 2.828)."""
 CAPSIZE_ROLL_RAD = math.pi / 2
 STABILITY_FAILURE_ROLL_RAD = math.radians(40.0)
 
@@ -265,6 +274,10 @@ def simulate(model: SeakeepingModel, realisation=None, *, duration_s: float, dt_
     dur = require_positive_finite("duration_s", duration_s)
     dt = require_positive_finite("dt_s", dt_s)
     n_steps = int(math.ceil(dur / dt))
+    if model.radiation is not None and model.radiation.fastest_pole_rad_s * dt > RK4_MAX_LAMBDA_DT:
+        lam = model.radiation.fastest_pole_rad_s
+        raise InputError("dt_s", f"{dt:g} s is too long for the radiation state space (its fastest pole, "
+                                 f"{lam:.3g} rad/s, needs dt_s <= {RK4_MAX_LAMBDA_DT / lam:.3g} s for RK4)")
     if n_steps > MAX_STEPS:
         raise LimitError("duration_s", f"{n_steps} steps exceed the limit of {MAX_STEPS} (raise dt_s or shorten)")
     if output_every < 1:

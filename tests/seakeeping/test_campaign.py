@@ -41,7 +41,7 @@ def test_cells_in_the_documented_order_and_round_trip():
                           (2.24, 2.0, 6.0, 0.0)]
     assert coords[12] == (3.04, 5.0, 7.0, 0.0)
     assert c.total_simulated_s == 24 * 2 * 1000.0 and c.n_realisations == 48
-    assert c.options == {"dt_s": 0.05, "hull_panels": 1200, "wetted_panels": 500, "hydrodynamics": True,
+    assert c.options == {"dt_s": 0.125, "hull_panels": 1200, "wetted_panels": 500, "hydrodynamics": True,
                          "n_wave_components": 200}
     assert c.criteria["exposure_s"] == 10800.0 and c.criteria["risk"] == 0.01
     again = load_campaign(json.loads(json.dumps(c.to_dict())))
