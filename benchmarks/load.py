@@ -316,19 +316,23 @@ def sched(pid: int) -> tuple[float, float, int | None]:
 
 class Scheduling:
     """CPU and run-queue wait of process groups over the load: a group starved of CPU waits long
-    runnable (the API waiting for a time slice is the latency tail on a shared machine)."""
+    runnable (the API waiting for a time slice is the latency tail on a shared machine).
+    ``groups``: name -> function listing the group's pids, called at the start and at the end
+    (processes started during the load, e.g. PostgreSQL backends of new pool connections, count
+    from zero)."""
 
-    def __init__(self, groups: dict[str, list[int]]):
+    def __init__(self, groups: dict):
         self.groups = groups
-        self.t0 = {g: {p: sched(p) for p in pids} for g, pids in groups.items()}
+        self.t0 = {g: {p: sched(p) for p in pids()} for g, pids in groups.items()}
 
     def stop(self, elapsed_s: float, requests: int) -> dict:
         out = {}
         for g, pids in self.groups.items():
-            now = {p: sched(p) for p in pids}
-            cpu = sum(now[p][0] - self.t0[g][p][0] for p in pids)
-            wait = sum(now[p][1] - self.t0[g][p][1] for p in pids)
-            out[g] = {"processes": len(pids), "nice": sorted({v[2] for v in now.values() if v[2] is not None}),
+            now = {p: sched(p) for p in pids()}
+            before = self.t0[g]
+            cpu = sum(v[0] - before.get(p, (0.0, 0.0))[0] for p, v in now.items())
+            wait = sum(v[1] - before.get(p, (0.0, 0.0))[1] for p, v in now.items())
+            out[g] = {"processes": len(now), "nice": sorted({v[2] for v in now.values() if v[2] is not None}),
                       "cpu_core": cpu / elapsed_s, "runqueue_wait_s": wait,
                       "wait_share": wait / (cpu + wait) if cpu + wait > 0 else float("nan"),
                       "wait_ms_per_request": 1000 * wait / max(requests, 1)}
@@ -483,8 +487,9 @@ def main(argv=None) -> int:
         window = [datetime.now(timezone.utc)]
         pids = api_pids(svc.proc.pid)
         api_cpu0, client_cpu0 = sum(map(cpu_s, pids)), time.process_time()
-        scheduling = Scheduling({"api": pids, "worker": worker_pids(svc.proc.pid), "postgresql": postgres_pids(),
-                                 "load client": [os.getpid()]})
+        serve_pid = svc.proc.pid
+        scheduling = Scheduling({"api": lambda: api_pids(serve_pid), "worker": lambda: worker_pids(serve_pid),
+                                 "postgresql": postgres_pids, "load client": lambda: [os.getpid()]})
         loaded, submitted, elapsed = asyncio.run(load(svc.url, keys, seed_jobs, args))
         args.loadavg.append(os.getloadavg()[0])
         window.append(datetime.now(timezone.utc))
