@@ -474,10 +474,11 @@ DRY_MARGIN_M = 1e-6
 
 @njit(cache=True)
 def _column_crest_bounds(coef0, h):
-    """Upper bound of zeta over each column |s - s_m| <= h/2 from its row-0 series:
-    Re c_0 + sum_q |c_q| (h/2)^q (plus :data:`DRY_MARGIN_M`)."""
+    """Bounds of zeta over each column |s - s_m| <= h/2 from its row-0 series, (n_m, 2):
+    the crest Re c_0 + sum_q |c_q| (h/2)^q (plus :data:`DRY_MARGIN_M`) and the trough
+    Re c_0 - sum_q |c_q| (h/2)^q (minus it)."""
     n_m = coef0.shape[0] // 2
-    out = np.empty(n_m)
+    out = np.empty((n_m, 2))
     half = 0.5 * h
     for m in range(n_m):
         b = 0.0
@@ -485,7 +486,8 @@ def _column_crest_bounds(coef0, h):
         for q in range(1, coef0.shape[1]):
             p *= half
             b += math.sqrt(coef0[2 * m, q] ** 2 + coef0[2 * m + 1, q] ** 2) * p
-        out[m] = coef0[2 * m, 0] + b + DRY_MARGIN_M
+        out[m, 0] = coef0[2 * m, 0] + b + DRY_MARGIN_M
+        out[m, 1] = coef0[2 * m, 0] - b - DRY_MARGIN_M
     return out
 
 
@@ -503,7 +505,9 @@ def _fk_kernel_expansion(corners_body, is_tri, centre_body, radius, wet_table, r
     A panel whose lowest possible corner (centre height - radius) lies above
     the bound of the wave crest over its column (:func:`_column_crest_bounds`)
     is certainly dry: it is neither placed, nor its elevation evaluated, nor
-    clipped (``wet_area`` 0, ``elevation`` NaN). For the others the
+    clipped (``wet_area`` 0, ``elevation`` NaN); one whose highest possible
+    corner lies below the bound of the trough is certainly wholly wet, and its
+    elevation is not evaluated either (``elevation`` +inf). For the others the
     elevation at the centre is evaluated; then a panel whose lowest possible
     corner is above it is dry (not placed, not clipped), one whose highest
     possible corner (centre height + radius) is below it is wholly wet: its
@@ -537,7 +541,9 @@ def _fk_kernel_expansion(corners_body, is_tri, centre_body, radius, wet_table, r
         out_moment[i] = 0.0
     coef0 = np.empty((0, taylor.shape[1]))
     if amp.shape[0] == 0:
-        crest = np.full(n_m, DRY_MARGIN_M)
+        crest = np.empty((n_m, 2))
+        crest[:, 0] = DRY_MARGIN_M
+        crest[:, 1] = -DRY_MARGIN_M
     elif (cache_er.shape[0] >= n_m and cache_key[0] == t and cache_key[1] == m0 and cache_key[2] == n_m):
         er = cache_er[:n_m]
         ei = cache_ei[:n_m]
@@ -556,21 +562,28 @@ def _fk_kernel_expansion(corners_body, is_tri, centre_body, radius, wet_table, r
             cache_key[0] = t
             cache_key[1] = m0
             cache_key[2] = n_m
-    # candidates: panels not certainly dry; placed, their elevation evaluated
+    # candidates: panels neither certainly dry nor certainly wholly wet; their elevation evaluated
     cand = np.empty(n_pan, dtype=np.int64)
+    sure_wet = np.empty(n_pan, dtype=np.int64)
     n_cand = 0
+    n_sure = 0
     zmin = 0.0
     for j in range(n_pan):
-        if zlow[j] > crest[col[j]]:
+        if zlow[j] > crest[col[j], 0]:
             wet_area[j] = 0.0
             elevation[j] = np.nan
             continue
+        zmin = min(zmin, zlow[j])
+        if zhigh[j] < crest[col[j], 1] and wet_table[j, 3] > 0.0:
+            elevation[j] = np.inf
+            sure_wet[n_sure] = j
+            n_sure += 1
+            continue
         cand[n_cand] = j
         n_cand += 1
-        zmin = min(zmin, zlow[j])
     # rows needed: down to the lowest possible corner (wetted centroids lie above it)
     n_rows = int(math.floor(-zmin / h + 0.5)) + 1
-    if n_cand == 0:
+    if n_cand + n_sure == 0:
         return m0, coef0
     if amp.shape[0] == 0:
         for q in range(n_cand):
@@ -588,8 +601,17 @@ def _fk_kernel_expansion(corners_body, is_tri, centre_body, radius, wet_table, r
     pts = np.empty((4, 3))
     zw_all = np.empty(n_pan)
     whole = np.zeros(n_pan, dtype=np.bool_)
-    wet_idx = np.empty(n_cand, dtype=np.int64)
+    wet_idx = np.empty(n_cand + n_sure, dtype=np.int64)
     n_wet = 0
+    for q in range(n_sure):  # certainly wholly wet: as the wholly wet candidates below
+        j = sure_wet[q]
+        a_tot = wet_table[j, 3]
+        whole[j] = True
+        wet_area[j] = a_tot
+        zw_all[j] = cog[2] + (rotation[2, 0] * wet_table[j, 4] + rotation[2, 1] * wet_table[j, 5]
+                              + rotation[2, 2] * wet_table[j, 6]) / a_tot
+        wet_idx[n_wet] = j
+        n_wet += 1
     for q in range(n_cand):
         j = cand[q]
         zeta = elevation[j]
@@ -779,7 +801,7 @@ class WaveField:
         return wave_elevation(x, y, float(t), self.amp, self.kx, self.ky, self.omega_e, self.phase)
 
 
-_NO_ROW_CACHE = (np.full(3, np.nan), np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0))
+_NO_ROW_CACHE = (np.full(3, np.nan), np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 2)))
 """Row-0 cache arguments of :func:`_fk_kernel_expansion` that disable it (the Python path:
 ``WaveField.amp`` may change between calls at the same t)."""
 
@@ -790,7 +812,7 @@ def row_cache(n_panels_span_m: float, waves: "WaveField"):
     n = waves.amp.shape[0]
     cap = int(2.0 * n_panels_span_m / waves.expansion_step_m) + 3
     lt = waves.taylor.shape[1]
-    return (np.full(3, np.nan), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((2 * cap, lt)), np.zeros(cap))
+    return (np.full(3, np.nan), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((2 * cap, lt)), np.zeros((cap, 2)))
 
 
 def panel_centres_and_radii(corners: np.ndarray, is_triangle: np.ndarray):

@@ -245,25 +245,33 @@ class DeckModel:
 
 @njit(cache=True)
 def _level_for_volume(z_deck, area_h, volume_m3):
-    """:meth:`DeckModel.level_for_volume`, compiled."""
+    """:meth:`DeckModel.level_for_volume`, compiled, without sorting: Newton's method on the
+    convex, piecewise-linear V(l) = sum a_j (l - z_j)_+ from above (l_0 = max z + V / sum a,
+    where V(l_0) >= V), whose iterates decrease monotonically to the exact piece; each is
+    l = (V + sum a_j z_j) / sum a_j over the cells below the previous iterate, the formula
+    of the sorted version (the sums in index order). Stops when an iterate does not
+    decrease; every iterate is O(n), and a few suffice (bounded by the cell count)."""
+    n = z_deck.shape[0]
     if volume_m3 <= 0.0:
         return np.min(z_deck)
-    order = np.argsort(z_deck)
-    n = z_deck.shape[0]
-    cum_a = 0.0
-    cum_az = 0.0
-    k_a = 0.0
-    k_az = 0.0
-    for q in range(n):
-        j = order[q]
-        cum_a += area_h[j]
-        cum_az += area_h[j] * z_deck[j]
-        if q == 0 or cum_a * z_deck[j] - cum_az <= volume_m3:
-            k_a = cum_a
-            k_az = cum_az
-        else:
+    a_tot = 0.0
+    z_hi = -np.inf
+    for j in range(n):
+        a_tot += area_h[j]
+        z_hi = max(z_hi, z_deck[j])
+    level = z_hi + volume_m3 / a_tot
+    for _ in range(n + 1):
+        a = 0.0
+        az = 0.0
+        for j in range(n):
+            if z_deck[j] < level:
+                a += area_h[j]
+                az += area_h[j] * z_deck[j]
+        new = (volume_m3 + az) / a
+        if not new < level:
             break
-    return (volume_m3 + k_az) / k_a
+        level = new
+    return level
 
 
 @njit(cache=True)

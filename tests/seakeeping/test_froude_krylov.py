@@ -78,7 +78,7 @@ def test_local_expansion_equals_the_direct_sums(fk, seed):
     # random long-crested seas, random poses with the hull partly wet, waves over the deck
     rng = np.random.default_rng(seed)
     scale_f = RHO * G * L * B * T
-    n_skipped = n_above = 0
+    n_skipped = n_above = n_sure = n_below = 0
     for trial in range(4):
         sea = _random_sea(rng, int(rng.integers(20, 150)), rng.uniform(0, 2 * math.pi))
         waves = WaveField(sea, speed_m_s=rng.uniform(0, 4))
@@ -96,15 +96,22 @@ def test_local_expansion_equals_the_direct_sums(fk, seed):
         world = fk.corners_body @ rot.T + pos
         assert np.all(world[skipped, :, 2].min(axis=1) > fk.elevation_m[skipped])
         assert np.all(wet_new[skipped] == 0) and np.all(fk.wet_area_m2[skipped] == 0)
-        np.testing.assert_allclose(zeta_new[~skipped], fk.elevation_m[~skipped], rtol=0, atol=1e-12)
+        # panels it took as certainly wholly wet (elevation +inf) are: every corner below it
+        sure = np.isposinf(zeta_new)
+        assert np.all(world[sure, :, 2].max(axis=1) < fk.elevation_m[sure])
+        evaluated = ~skipped & ~sure
+        np.testing.assert_allclose(zeta_new[evaluated], fk.elevation_m[evaluated], rtol=0, atol=1e-12)
         np.testing.assert_allclose(wet_new, fk.wet_area_m2, rtol=0, atol=1e-9)
         n_skipped += skipped.sum()
         n_above += (world[:, :, 2].min(axis=1) > fk.elevation_m).sum()
+        n_sure += sure.sum()
+        n_below += (world[:, :, 2].max(axis=1) < fk.elevation_m).sum()
         np.testing.assert_allclose(new[:3], ref[:3], rtol=0, atol=1e-10 * scale_f)
         np.testing.assert_allclose(new[3:], ref[3:], rtol=0, atol=1e-10 * scale_f * L)
         x, y = rng.uniform(-L, L, 30), rng.uniform(-B, B, 30)
         np.testing.assert_allclose(waves.elevation(x, y, t), waves.elevation_direct(x, y, t), rtol=0, atol=1e-12)
     assert n_skipped > 0.3 * n_above  # the dry test is not vacuous: it skips most of the dry panels
+    assert n_sure > 0.3 * n_below  # nor the wet one
 
 
 def test_local_expansion_with_short_waves_and_a_deep_hull():
