@@ -209,9 +209,12 @@ def discussion(res: dict[float, dict], open_water: dict, mesh: str) -> str:
   ({float(open_water["sinkage_m"]) / tuck.sinkage_max_m - 1:+.1%}), and the 600 m canal (blockage)
   can only add to that; Table 2's centre-line {sp[0] * 1e3:.2f} mm is *below*
   the open-water value. Our best explanation is that Table 2 is not
-  converged in the canal (a truncated image series or a panelled canal of
-  limited length loses return flow: our own panelled canal is 13-15 % low
-  in confined canals, docs/performance.md); the issue notes that a
+  converged in the canal (a truncated image series, or a canal panelled
+  with sources only, loses return flow: our own source-panel canal was
+  13-21 % low in confined canals, the more so the longer the canal; with
+  the potential as unknown on the canal panels it now agrees with the
+  image solver within 1 % in sinkage, docs/validation/panelled_canal.md);
+  the issue notes that a
   calculation with the image series merely truncated landed within 2 % of
   the table. Nothing was tuned to Table 2.
 * **Side force and heel** {min(f2[k] / f2p[k] for k in (1, 2, 3)):.2f} to
