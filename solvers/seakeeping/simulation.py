@@ -56,7 +56,7 @@ DEFAULT_DT_S = 0.125
 """The engine's default RK4 step (s). Step study (docs/performance.md, "Step
 size"; fishing-24 with water on deck, 300 s and 1000 s, against 0.0125 s):
 roll and heave rms within 0.1 %, roll and deck-water maxima within 0.5 %,
-record variances within 0.2 %; 0.25 s fails (3.5 % in the roll variance).
+record variances within 0.2 %; 0.2 s fails (3.7 % in the roll variance).
 A binary fraction, so step times t = n dt are exact."""
 RK4_MAX_LAMBDA_DT = 2.5
 """Largest |lambda| dt accepted for the radiation states (RK4 is stable on the
