@@ -168,6 +168,9 @@ def fairway_cell_text(cell: dict | None, record: dict | None = None) -> str:
     if cell is None or cell.get("capsized") is None:
         return "not run"
     if cell["capsized"]:
+        n = cell.get("n_realisations") or 1
+        if n > 1:  # pooled realisations: how many capsized
+            return f"**cap** {cell.get('n_capsize')}/{n}"
         t = (record or {}).get("capsize_time_s")
         return f"**cap** ({t:.0f} s)" if t is not None else "**cap**"
     text = cell["text"]

@@ -507,16 +507,20 @@ def table1_matrices(campaign, cell_summaries) -> list[dict]:
                     s = summ.get(where[(t["name"], kg, col["hs_m"], col["tz_s"], h)])
                     if s is None:
                         line.append({"text": "", "zr_extreme_m": None, "roll_extreme_deg": None, "vm_m3": None,
-                                     "capsized": None, "passed": None, "deck_capacity_m3": None,
+                                     "capsized": None, "n_capsize": None, "n_realisations": 0, "passed": None,
+                                     "deck_capacity_m3": None,
                                      "vm_exceeds_deck_capacity": None})
                         continue
                     beyond = s.get("vm_exceeds_deck_capacity")
-                    text = "cap" if s["capsized"] else (f"{_fmt(s['zr_extreme_m'], 2)} / "
+                    n_r = s.get("n_realisations", 1)
+                    cap = "cap" if n_r <= 1 else f"cap {s['n_capsize']}/{n_r}"  # how many of the realisations
+                    text = cap if s["capsized"] else (f"{_fmt(s['zr_extreme_m'], 2)} / "
                                                         f"{_fmt(s['roll_extreme_deg'], 1)} / {_fmt(s['vm_m3'], 1)}"
                                                         f"{VM_BEYOND_CAPACITY_MARK if beyond else ''}")
                     line.append({"text": text, "zr_extreme_m": s["zr_extreme_m"],
                                  "roll_extreme_deg": s["roll_extreme_deg"], "vm_m3": s["vm_m3"],
-                                 "capsized": s["capsized"], "passed": s["passed"],
+                                 "capsized": s["capsized"], "n_capsize": s.get("n_capsize"), "n_realisations": n_r,
+                                 "passed": s["passed"],
                                  "deck_capacity_m3": s.get("deck_capacity_m3"), "vm_exceeds_deck_capacity": beyond})
                 grid.append(line)
             out.append({"table": t["name"], "kg_m": kg, "rows_heading_deg": rows, "columns": cols, "cells": grid})

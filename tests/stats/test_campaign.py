@@ -263,6 +263,10 @@ def test_table1_matrices_and_csv():
     assert m["cells"][1][2]["text"] == "cap" and m["cells"][1][2]["capsized"] is True
     s = summ[0]
     assert m["cells"][0][0]["text"] == f"{s['zr_extreme_m']:.2f} / 10.0 / {s['vm_m3']:.1f}"
+    pooled = [dict(x, n_realisations=10, n_capsize=3 if x["capsized"] else 0) for x in summ]
+    (mp,) = table1_matrices(camp, pooled)  # several realisations: how many capsized
+    assert mp["cells"][1][2]["text"] == "cap 3/10" and mp["cells"][1][2]["n_capsize"] == 3
+    assert mp["cells"][0][0]["text"] == m["cells"][0][0]["text"]
     (m,) = table1_matrices(camp, summ[:1])
     assert m["cells"][1][0]["text"] == ""  # not run yet
     rows = list(csv.DictReader(io.StringIO(to_csv(summ))))
