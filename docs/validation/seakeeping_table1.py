@@ -162,28 +162,40 @@ def physics_md_tables(text: str) -> list[PaperTable]:
 
 # ------------------------------------------------------------------ Fairway side
 
-def fairway_cell_text(cell: dict | None, record: dict | None = None) -> str:
+def fairway_cell_text(cell: dict | None, record: dict | None = None, records: list | None = None) -> str:
     """A cell of the campaign's ``tables`` matrices as the paper prints it; a
-    capsize with its time when the record is known; empty (not run) as 'not run'."""
+    capsize with its time when the record is known; empty (not run) as 'not run'.
+    ``records``: all the cell's realisation records (several: a capsize reads
+    'cap k/n', a stability failure without capsize '(sf k/n)')."""
     if cell is None or cell.get("capsized") is None:
         return "not run"
+    recs = records if records else ([record] if record else [])
+    n = len(recs) if recs else (cell.get("n_realisations") or 1)
+    if n > 1:
+        k_cap = sum(bool(r.get("capsized")) for r in recs) if recs else cell.get("n_capsize")
+        k_sf = sum(bool(r.get("stability_failure")) for r in recs)
+        if cell["capsized"]:
+            return f"**cap** {k_cap}/{n}"
+        return cell["text"] + (f" (sf {k_sf}/{n})" if k_sf else "")
     if cell["capsized"]:
-        n = cell.get("n_realisations") or 1
-        if n > 1:  # pooled realisations: how many capsized
-            return f"**cap** {cell.get('n_capsize')}/{n}"
-        t = (record or {}).get("capsize_time_s")
+        t = (record or (recs[0] if recs else {})).get("capsize_time_s")
         return f"**cap** ({t:.0f} s)" if t is not None else "**cap**"
     text = cell["text"]
-    if (record or {}).get("stability_failure"):
+    if (record or (recs[0] if recs else {})).get("stability_failure"):
         text += " (sf)"
     return text
 
 
 def _records_by_coords(records) -> dict:
     """{(kg, hs, tz, heading): first realisation's record}."""
+    return {k: v[0] for k, v in _all_records_by_coords(records).items()}
+
+
+def _all_records_by_coords(records) -> dict:
+    """{(kg, hs, tz, heading): the cell's records in realisation order}."""
     out = {}
     for r in sorted(records or [], key=lambda r: (r["cell_index"], r["realisation_index"])):
-        out.setdefault((float(r["kg_m"]), float(r["hs_m"]), float(r["tz_s"]), float(r["heading_deg"])), r)
+        out.setdefault((float(r["kg_m"]), float(r["hs_m"]), float(r["tz_s"]), float(r["heading_deg"])), []).append(r)
     return out
 
 
@@ -192,7 +204,7 @@ def side_by_side_markdown(paper: list[PaperTable], matrices: list[dict], records
     state the paper's cell beside Fairway's (``matrices`` = the ``tables`` of
     ``fairway campaign run --json``; ``records`` optional realisation records
     for capsize times)."""
-    recs = _records_by_coords(records)
+    recs = _all_records_by_coords(records)
     by_name = {(m["table"], float(m["kg_m"])): m for m in matrices}
     lines = []
     for p in paper:
@@ -208,7 +220,7 @@ def side_by_side_markdown(paper: list[PaperTable], matrices: list[dict], records
                 pc = p.rows[h][j]
                 row.append(f"**{pc.text}**" if pc.capsized else pc.text)
                 fc = _matrix_cell(m, h, hs, tz) if m else None
-                row.append(fairway_cell_text(fc, recs.get((p.kg_m, hs, tz, h))))
+                row.append(fairway_cell_text(fc, records=recs.get((p.kg_m, hs, tz, h))))
             lines.append("| " + " | ".join(row) + " |")
         lines.append("")
     return lines
@@ -373,8 +385,9 @@ def heading_summary_markdown(paper: list[PaperTable], matrices: list[dict], reco
     recs = _records_by_coords(records)
     by_name = {(m["table"], float(m["kg_m"])): m for m in matrices}
     heads = sorted({h for p in paper for h in p.rows})
-    lines = ["| beta [deg] | paper: capsized (of cells) | Fairway: capsized (of cells run) | "
-             "Fairway: stability failure, no capsize | median phi_e, paper [deg] | median phi_e, Fairway [deg] |",
+    lines = ["| beta [deg] | paper: capsized (of cells) | Fairway: cells with a capsize (of cells run) | "
+             "Fairway: stability failure (realisation 0), no capsize | median phi_e, paper [deg] | "
+             "median phi_e, Fairway [deg] |",
              "|---|---|---|---|---|---|"]
 
     def median(xs):
