@@ -54,11 +54,11 @@ SCALING_JSON = DATA / "scaling.json"
 FIG_DIR = HERE / "campaign"
 FAIRWAY = [sys.executable, "-m", "app.cli"] if not Path("/work/venv/bin/fairway").is_file() else ["/work/venv/bin/fairway"]
 
-# the scaling subset: these cells of the seed campaign, shorter records, two realisations each
+# the scaling subset: these cells of the seed campaign, four realisations each
 SCALING_CELLS = (("Baltic, KG 2.24 m", 3.0, 6.0, 0.0), ("Baltic, KG 2.24 m", 3.0, 6.0, 90.0),
                  ("Baltic, KG 2.24 m", 3.0, 6.0, 180.0))
-SCALING_DURATION_S = 300.0
-SCALING_REALISATIONS = 2
+SCALING_DURATION_S = 1000.0  # long enough that the realisations, not process start, set the time
+SCALING_REALISATIONS = 4
 
 out = t1.Report()
 
@@ -215,10 +215,13 @@ def assemble(campaign, records: list[dict]) -> dict:
             "tables": table1_matrices(campaign, cells), "assembled_from_records": True}
 
 
-def from_records(path: Path, campaign_file: Path = CAMPAIGN_FILE) -> None:
+def from_records(path: Path, campaign_file: Path = CAMPAIGN_FILE, realisations: int | None = None) -> None:
     from solvers.seakeeping.campaign import load_campaign
 
-    c = load_campaign(campaign_file)
+    d = json.loads(Path(campaign_file).read_text())
+    if realisations:  # as `fairway campaign run --realisations N`
+        d["realisations_per_cell"] = realisations
+    c = load_campaign(d)
     recs = []
     for line in path.read_text().splitlines():
         try:
@@ -408,13 +411,26 @@ def scaling_section(records=None) -> None:
         meta_p = DATA / "seed-table1.meta.json"
         meta = json.loads(meta_p.read_text()) if meta_p.is_file() else {}
         total_min = meta.get("total_wall_min") or meta.get("process_wall_s", 0.0) / 60
+        n_r = max(r["realisation_index"] for r in records) + 1
         out()
-        out(f"The seed campaign itself: {sim:.0f} s simulated (records end at a capsize), {walls / 60:.1f} min of "
-            f"realisation walls in {total_min:.1f} min on 2 workers (issue target for 1 realisation a cell: "
-            f"10 min; " + ("met" if total_min <= 10 else "not met") + f"), {sim / walls:.1f}x real time per record "
-            f"on average. Ten realisations a cell scale this to about {10 * total_min:.0f} min on the same 2 "
-            f"workers (target 30 min: " + ("met" if 10 * total_min <= 30 else
-                                          f"not met, {10 * total_min / 30:.1f}x short") + ").")
+        if n_r == 1:
+            out(f"The seed campaign itself: {sim:.0f} s simulated (records end at a capsize), {walls / 60:.1f} min "
+                f"of realisation walls in {total_min:.1f} min on 2 workers (issue target for 1 realisation a cell: "
+                f"10 min; " + ("met" if total_min <= 10 else "not met") + f"), {sim / walls:.1f}x real time per "
+                f"record on average. Ten realisations a cell scale this to about {10 * total_min:.0f} min on the "
+                f"same 2 workers (target 30 min: " + ("met" if 10 * total_min <= 30 else
+                                                     f"not met, {10 * total_min / 30:.1f}x short") + ").")
+        else:
+            out(f"The seed campaign itself, {n_r} realisations a cell: {sim:.0f} s simulated (records end at a "
+                f"capsize), {walls / 60:.1f} min of realisation walls in **{total_min:.1f} min** on 2 workers "
+                f"(issue target for 10 realisations a cell: 30 min; " + ("met" if total_min <= 30 else "not met")
+                + f"), {sim / walls:.1f}x real time per record on average (2 records at once on the 2 cores).")
+            one = meta.get("one_realisation")
+            if one:
+                out(f"With one realisation a cell (`{one['command']}`, {one['started_utc']} UTC, engine "
+                    f"{one['engine_commit']}, load average {one['load_average_start']:.1f} at the start): "
+                    f"**{one['wall_min']:.1f} min** on 2 workers (target 10 min: "
+                    + ("met" if one['wall_min'] <= 10 else "not met") + ").")
     out()
     pairs = list(zip(*(strip_cells(r["cells"]) for r in sc["runs"])))
     same = all(json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True) for a, b in pairs)
@@ -424,8 +440,8 @@ def scaling_section(records=None) -> None:
         f"**not bit-identical**: Z_re, phi_e, V_m agree to {rel:.0e} relative (the radiation fit's last bits "
         "differ between model builds, docs/validation/seakeeping.md section 1; reported)."))
     out()
-    out("With two realisations a cell the Ochi extremes get their bootstrap intervals; the subset's cells "
-        f"({sc['duration_s']:g} s records, so not comparable with the 1000-s table):")
+    out(f"The subset's cells ({sc['realisations_per_cell']} realisations of {sc['duration_s']:g} s each, "
+        "with the bootstrap intervals of the Ochi extremes over realisations; other seeds than the table's):")
     out()
     out("| cell | Z_re [m] | phi_e [deg] | V_m [m^3] (method) | capsize k/n [CP] |")
     out("|---|---|---|---|---|")
@@ -493,7 +509,8 @@ def run_section(run: dict, records: list[dict]) -> None:
     c = run["campaign"]
     out("## 1. The run")
     out()
-    out(f"`campaigns/seed-table1.json`: {run['n_cells']} cells x {c['realisations_per_cell']} realisation x "
+    out(f"`campaigns/seed-table1.json`: {run['n_cells']} cells x {c['realisations_per_cell']} "
+        f"realisation{'s' if c['realisations_per_cell'] > 1 else ''} x "
         f"{c['duration_s']:g} s, seed {c['seed']}, options {json.dumps(c['options'])}.")
     if meta:
         out(f"Run {meta.get('started_utc')} - {meta.get('finished_utc')} UTC with `{meta.get('command')}`, "
@@ -545,6 +562,7 @@ def main(argv=None):
                    help="pool an unfinished run's records, save them as the run, write the report")
     ap.add_argument("--scaling", action="store_true", help="also time the subset with 1 and 2 workers")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--realisations", type=int, help="realisations per cell (overrides the campaign file's)")
     ap.add_argument("--interleave", action="store_true",
                     help="with --run: realisations in interleaved_order first (own pool), then the CLI pools them")
     ap.add_argument("--work-dir", type=Path, default=Path("/tmp/fairway-seed-table1"))
@@ -559,9 +577,9 @@ def main(argv=None):
     if args.run:
         if args.interleave:
             run_interleaved(args.workers, args.work_dir, args.campaign)
-        run_campaign(args.workers, args.work_dir, args.campaign)
+        run_campaign(args.workers, args.work_dir, args.campaign, args.realisations)
     elif args.from_records:
-        from_records(args.from_records, args.campaign)
+        from_records(args.from_records, args.campaign, args.realisations)
     out("# Seed campaign: Fairway's Table 1 with intervals, limits, timing")
     out()
     out("<!-- generated by docs/validation/campaign.py; edit the script, not this file -->")
@@ -595,7 +613,7 @@ def main(argv=None):
     out()
     out(t1.pattern_summary(t1.pattern_checks(run["tables"])))
     out()
-    out("Why cells differ from the paper's (hull, open well, the Z_r and V_m definitions, one realisation): "
+    out("Why cells differ from the paper's (hull, open well, the Z_r and V_m definitions, the realisations): "
         "`docs/validation/seakeeping.md`, section 3. Nothing is tuned to Table 1.")
     out()
     cell_intervals_section(run)

@@ -304,7 +304,7 @@ def case_section(cases):
     out()
     out("Fishing-24 (`docs/vessels/fishing-24.md`) at KG 2.24 m, 6 kn, ITTC sea Hs 5 m, Tz 7 s, beta 180 deg "
         "(head seas), 1000 s (20 s ramp discarded), default engine settings (hydrodynamics on, 1200 hull "
-        "panels, 500 Capytaine panels, RK4 at 0.05 s). The record is the seed campaign's cell (realisation 0, "
+        "panels, 500 Capytaine panels, RK4 at 0.125 s). The record is the seed campaign's cell (realisation 0, "
         "its seed, the same model options): the same simulation as that cell of the Table 1 comparison, up "
         "to round-off (cross-check below).")
     out()
@@ -480,11 +480,13 @@ def table_section():
                if CAMPAIGN_RECORDS.is_file() else None)
     n_run = sum(1 for c in run["cells"] if c.get("n_realisations", 0) > 0)
     out(f"From the seed campaign `campaigns/seed-table1.json` ({n_run} of {run['n_cells']} cells run, "
-        f"{run['campaign']['realisations_per_cell']} realisation per cell of {run['campaign']['duration_s']:g} s; "
-        "details, intervals and limits in `docs/validation/campaign.md`). Cells Z_re [m] / phi_e [deg] / "
-        "V_m [m^3]; **cap** = capsized (Fairway: with the capsize time; the statistics of a capsized record are "
-        "not shown, as the paper shades those cells); (sf) = a stability failure (roll beyond min(40 deg, "
-        "vanishing angle)) without capsize; cap? = no numbers in the paper's OCR (probably shaded); "
+        f"{run['campaign']['realisations_per_cell']} realisation(s) per cell of {run['campaign']['duration_s']:g} s, "
+        "pooled per cell; details, intervals and limits in `docs/validation/campaign.md`). Cells Z_re [m] / "
+        "phi_e [deg] / V_m [m^3]; **cap** = capsized (Fairway: **cap** k/n when k of the cell's n realisations "
+        "capsized, with the capsize time when there is one realisation; the statistics of a cell with a capsize "
+        "are not shown, as the paper shades those cells); (sf) = a stability failure (roll beyond min(40 deg, "
+        "vanishing angle)) without capsize, (sf k/n) in k of n realisations; cap? = no numbers in the paper's "
+        "OCR (probably shaded); "
         "`-` = statistic not defined (e.g. fewer than 5 water events: no Weibull fit, no V_m).")
     out()
     paper = t1.parse_table1()
@@ -567,9 +569,12 @@ fixed: a pair of capsizes decides nothing).
    an alternative reading of the paper's "water volume maxima" (one maximum per excursion of V(t) above its
    mean); for the figure cases it gives V_m of the paper's order (table under Fig. 5), but it is not what
    physics.md defines or what the campaign uses.
-5. **One realisation of 1000 s per cell**, as the paper. A capsize is one Bernoulli outcome (Clopper-Pearson
-   interval for 0 of 1: [0, 0.975]), so a single cell's cap / no cap is weak evidence either way; the extremes
-   from variances are steadier (docs/validation/campaign.md has the intervals).
+5. **Ten realisations of 1000 s per cell; the paper ran one.** A single record's capsize is one Bernoulli
+   outcome (Clopper-Pearson interval for 0 of 1: [0, 0.975]), so the paper's cap / no cap per cell is weak
+   evidence either way. Our cells pool ten records: a cell is marked **cap** when any of them capsized, with
+   the count (3 of 10: interval [0.07, 0.65]); the extremes and V_m are pooled over the records
+   (docs/validation/campaign.md has the intervals). Realisation 0 of each cell is the record the paper's
+   procedure (one record) would give, and the figure cases above are such records.
 6. **Unknowns of the paper's model**: roll damping (ours: 5 % of critical, linear; Ikeda's method is not
    implemented), radii of gyration (ours 0.40 B, 0.25 L, 0.25 L), the wave synthesis (ours ITTC, 200
    components at random frequencies in their bands), the discharge coefficients (ours 0.6), the capsize
@@ -612,7 +617,7 @@ def summary_paragraph(paper, matrices) -> str:
             fa = "capsize" if a["capsized"] else f"{a['roll_extreme_deg']:.1f} deg"
             fb = "capsize" if b["capsized"] else f"{b['roll_extreme_deg']:.1f} deg"
             beam.append(f"({hs:g}, {tz:g}): {fb} at KG 3.04 m against {fa} at KG 2.24 m")
-    return ("Capsized cells per table - " + "; ".join(parts) + ". Beam seas (90 deg), Fairway's phi_e: "
+    return ("Cells with a capsize per table (Fairway: in any of the cell's realisations) - " + "; ".join(parts) + ". Beam seas (90 deg), Fairway's phi_e: "
             + "; ".join(beam) + ".")
 
 
