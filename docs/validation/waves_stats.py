@@ -31,7 +31,7 @@ from solvers.stats import (clopper_pearson, count_upcrossings, fit_weibull_least
                            fit_weibull_ml, mttf_exponential, ochi_extreme, ochi_extreme_interval)
 from solvers.waves import (ITTCSpectrum, JonswapSpectrum, hs_estimate_std_m, realise,  # noqa: E402
                            record_maximum_m, wavenumber_rad_m)
-from solvers.waves.realisation import band_resolved_components  # noqa: E402
+from solvers.waves.realisation import DEFAULT_COMPONENTS, band_resolved_components  # noqa: E402
 from solvers.constants import G_M_S2  # noqa: E402
 
 SEA = ITTCSpectrum(5.0, 7.0)
@@ -193,7 +193,12 @@ def section_ochi(k):
         f"{np.sum(np.array(emp_p)[small]) * k:.0f} with the 1000-s estimates, expected "
         f"{np.sum(-np.expm1(-eps_grid[small])) * k:.1f}. The last column adds the scatter of the 1000-s "
         "estimates of m0 and n (Sec. 2) to that of the 3-h maxima; small eps needs far more records than "
-        "this to resolve (binomial intervals above).")
+        "this to resolve (binomial intervals above). Those 1000-s records are the engine's default "
+        f"({DEFAULT_COMPONENTS} components at random frequencies in their bands, fixed amplitudes), i.e. the "
+        "campaigns' procedure: their m0 and n, taken to 3 h by eq. 7, predict the exceedance of Gaussian "
+        "3-h maxima as well as the realised m0 and Tz do. That the 200-component record itself has lighter "
+        "tails over 3 h (why the 3-h records above are band-resolved) does not enter: eq. 7 uses only m0 and n "
+        "of the short record, and both are unbiased.")
     out()
     fig, ax = plt.subplots(figsize=(6, 4.5))
     ax.loglog(eps_grid, -np.expm1(-eps_grid), "k-", label="1 - exp(-eps)")
