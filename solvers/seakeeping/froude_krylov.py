@@ -496,6 +496,17 @@ def _column_crest_bounds(coef0, h):
     return out
 
 
+@njit(cache=True, inline='always')
+def _mark_wholly_wet(j, wet_table, rotation, cog, whole, wet_area, zw_all):
+    """Panel j entirely under the water plane: its wetted area is the whole panel's and its
+    wetted centroid height the rigid transform of the body-frame first moment."""
+    a_tot = wet_table[j, 3]
+    whole[j] = True
+    wet_area[j] = a_tot
+    zw_all[j] = cog[2] + (rotation[2, 0] * wet_table[j, 4] + rotation[2, 1] * wet_table[j, 5]
+                          + rotation[2, 2] * wet_table[j, 6]) / a_tot
+
+
 @njit(cache=True)
 def _fk_kernel_expansion(corners_body, is_tri, centre_body, radius, wet_table, rotation, cog, t, amp, k, omega_e,
                          phase, cos_b, sin_b, step_re, step_im, decay, taylor, h, rho, g, out_force, out_moment,
@@ -610,11 +621,7 @@ def _fk_kernel_expansion(corners_body, is_tri, centre_body, radius, wet_table, r
     n_wet = 0
     for q in range(n_sure):  # certainly wholly wet: as the wholly wet candidates below
         j = sure_wet[q]
-        a_tot = wet_table[j, 3]
-        whole[j] = True
-        wet_area[j] = a_tot
-        zw_all[j] = cog[2] + (rotation[2, 0] * wet_table[j, 4] + rotation[2, 1] * wet_table[j, 5]
-                              + rotation[2, 2] * wet_table[j, 6]) / a_tot
+        _mark_wholly_wet(j, wet_table, rotation, cog, whole, wet_area, zw_all)
         wet_idx[n_wet] = j
         n_wet += 1
     for q in range(n_cand):
@@ -625,10 +632,7 @@ def _fk_kernel_expansion(corners_body, is_tri, centre_body, radius, wet_table, r
             continue
         a_tot = wet_table[j, 3]
         if zhigh[j] < zeta and a_tot > 0.0:  # every corner below the plane: wholly wet
-            whole[j] = True
-            wet_area[j] = a_tot
-            zw_all[j] = cog[2] + (rotation[2, 0] * wet_table[j, 4] + rotation[2, 1] * wet_table[j, 5]
-                                  + rotation[2, 2] * wet_table[j, 6]) / a_tot
+            _mark_wholly_wet(j, wet_table, rotation, cog, whole, wet_area, zw_all)
             wet_idx[n_wet] = j
             n_wet += 1
             continue
