@@ -9,7 +9,12 @@ the centreplane panels this makes are dropped; parts that meet on the
 centreplane, as where a bulb's underside pinches against the stem, follow
 each other end to start), resampled by arc length to
 the same number of points (sharp corners such as a chine or a box bilge are
-kept as points), and neighbouring stations are joined into quads. Where a
+kept as points), and neighbouring stations are joined into quads. Stations
+are square to the keel (planes of constant ship-frame x, also at trim). Where
+a stem or a stern counter meets the waterline between two stations (aft of
+a bulb, forward of a stern overhang) and the halves would leave a gap there
+above :data:`WATERLINE_GAP_TOL`, the nearest station is moved just inside
+that end of the waterline's centreline, so that the halves meet. Where a
 section degenerates (a pointed end) quads collapse to triangles. An end
 station with real section area (an immersed transom) is closed by a flat
 face. The port half is mirrored to starboard. The wetted mesh's closure
@@ -46,10 +51,12 @@ CORNER_ANGLE_RAD: float = math.radians(35.0)
 #: Largest closure defect of a wetted mesh (:func:`wetted_closure`, m^2 per
 #: m^2 of wetted area). A surface closed by the flat waterplane lid z = 0
 #: has none; panel_wetted_hull gives at most 1.8e-5 on the catalogue hulls
-#: (mega-jumbo, dtc, kcs-model, fishing-24; kcs-model coarse) and 3.3e-5
-#: on the FHR container model (coarse), over ten times below; the FHR
-#: panelling with folded panels at its bulb-stem junction (before chains
-#: were joined end to start) gave 1.3e-3..1.5e-3, four times above.
+#: and the FHR container model at the design condition (coarse to fine) and
+#: 2.8e-5 off it (600 panels, trim up to 0.01 rad, 0.8..1.1 T), over ten
+#: times below. Panellings with a fold or a gap gave 1e-3..6e-3: the FHR
+#: model's bulb-stem junction before chains were joined end to start
+#: (1.3e-3..1.5e-3), trimmed hulls before the stations were square to the
+#: keel and could move onto the ends of the waterline (up to 6e-3).
 CLOSURE_TOL: float = 3e-4
 
 
@@ -90,11 +97,15 @@ def panel_wetted_hull(hull_mesh: Mesh, draft_m: float, panel_size_m: float | Non
     ``quality["closure"]`` the :func:`wetted_closure`; a panelling that
     does not close (above :data:`CLOSURE_TOL`) says so in
     ``meta["warnings"]``, and :func:`check_closed` (which the double-body
-    solver applies to these meshes) refuses it. It is not refused here:
-    off the design condition the catalogue hulls do not all close (600
-    panels, trim +-0.003..0.01 rad, 0.8..1.1 T: fishing-24 up to 6e-3,
-    dtc, mega-jumbo, kcs-model up to 0.9e-3..1.2e-3, the FHR model
-    1.9e-4), and the seakeeping model panels other draughts.
+    solver applies to these meshes) refuses it; it is not refused here.
+    Off the design condition (600 panels, trim -0.01..0.01 rad, 0.8..1.1 T)
+    the catalogue hulls and the FHR model close to at most 2.8e-5 (the
+    stations are square to the keel, so a transom stays one station at any
+    trim, and where the stem or a stern counter would leave a gap a station
+    is moved onto the end of the waterline's centreline).
+    A hull with no freeboard (the kcs-model mesh is cut at its waterline)
+    trimmed or sunk gets its deck under water: that is warned of, and the
+    deck is panelled as the hull surface it is.
     """
     hull_mesh = getattr(hull_mesh, "mesh", hull_mesh)  # a HullGeometry will do
     if not isinstance(hull_mesh, Mesh):
@@ -108,15 +119,36 @@ def panel_wetted_hull(hull_mesh: Mesh, draft_m: float, panel_size_m: float | Non
         raise InputError("draft_m", f"draft {draft_m:g} m does not immerse the hull")
     if np.all(wm.vertices[:, 2] < 0):
         raise InputError("draft_m", f"draft {draft_m:g} m is above the deck: the hull is fully submerged")
-    out = _structured(wet, size, count, "wetted")
+    # stations square to the keel (planes of constant ship-frame x): a transom
+    # square to the keel stays one station plane at any trim
+    out = _structured(wet, size, count, "wetted", station_axis=(math.cos(trim_rad), -math.sin(trim_rad)))
     out.meta.update({"frame": "water", "draft_m": float(draft_m), "trim_rad": float(trim_rad)})
     out = _finish(out, symmetric_half, f"{hull_mesh.name} wetted T={draft_m:g} m")
+    awash = _deck_awash_x(hull_mesh.vertices, wm.vertices)
+    if awash is not None:
+        out.meta["warnings"].append(f"the deck is awash: the hull's highest points are under water from x = {awash[0]:.4g} "
+                                    f"to {awash[1]:.4g} m (water frame); the panels include the deck there (a hull "
+                                    "cut at its waterline has no freeboard to trim or sink into)")
     closure = wetted_closure(out)
     out.meta["quality"]["closure"] = closure
     if not closure <= CLOSURE_TOL:
         out.meta["warnings"].append(f"the wetted panels are not closed: closure {closure:.2g} above {CLOSURE_TOL:g} "
                                     "(a gap or folded panels); the double-body solver refuses this mesh")
     return out
+
+
+def _deck_awash_x(ship_vertices: np.ndarray, water_vertices: np.ndarray) -> tuple[float, float] | None:
+    """Water-frame x range (m) of the hull's highest vertices (within 1e-6
+    of the height of the ship-frame top) that lie below the waterline, or
+    None: a flat deck or lid is awash there."""
+    z = ship_vertices[:, 2]
+    top = float(z.max())
+    high = z >= top - 1e-6 * max(top - float(z.min()), 1e-300)
+    wet = high & (water_vertices[:, 2] < 0.0)
+    if not np.any(wet):
+        return None
+    x = water_vertices[wet, 0]
+    return float(x.min()), float(x.max())
 
 
 def wetted_closure(mesh: Mesh) -> float:
@@ -300,11 +332,18 @@ def _finish(half: Mesh, symmetric_half: bool, name: str) -> Mesh:
     return full
 
 
-def _structured(body: Mesh, size: float | None, count: int | None, what: str) -> Mesh:
+def _structured(body: Mesh, size: float | None, count: int | None, what: str,
+                station_axis: tuple[float, float] = (1.0, 0.0)) -> Mesh:
     """Port-half structured panels of the part of ``body`` below z = 0 (which
-    must already lie below z = 0), z kept as is."""
+    must already lie below z = 0), z kept as is. Stations are the planes
+    ``cx x + cz z = const`` for ``station_axis = (cx, cz)`` (a unit vector;
+    the default, planes x = const; a trimmed hull's are square to its keel)."""
+    cx, cz = station_axis
+    tilted = cz != 0.0
     half = clip_below(body, (0.0, -1.0, 0.0), 0.0).mesh  # keep y > 0
-    face_x = half.vertices[:, 0][half.faces]  # (n, 4) corner x
+    # station coordinate of every vertex
+    x_v = half.vertices @ np.array([cx, 0.0, cz] if tilted else [1.0, 0.0, 0.0])
+    face_x = x_v[half.faces] if tilted else half.vertices[:, 0][half.faces]  # (n, 4) corner station coordinate
     xmin, xmax = float(face_x.min()), float(face_x.max())
     length = xmax - xmin
     area_half = _surface_area(half.vertices, half.faces)  # = half.surface_area
@@ -325,10 +364,27 @@ def _structured(body: Mesh, size: float | None, count: int | None, what: str) ->
     xs[0] += eps
     xs[-1] -= eps
     # each station cuts only the faces spanning it; distances as clip_below's
-    x_v = half.vertices @ np.array([1.0, 0.0, 0.0])
     tol = 1e-9 * (1.0 + float(np.abs(half.vertices).max()))
     flat, bounds = _faces_spanning(face_x, xs)
     curves, lost = _section_curves(half.vertices, half.faces, x_v, xs, flat, bounds, tol)
+    # a station at an end of the waterline's centreline where the halves
+    # would not meet there (a stem aft of a bulb or a forefoot, a stern
+    # counter ahead of an overhang, at trim or another draught); just inside
+    # the end the section's last point is on the waterline within eps of the
+    # centreplane (just beyond it, or at the end itself, the section may lose
+    # its upper part where the stem or counter meets the waterline above a
+    # bulb neck or a skeg)
+    used = np.unique(half.faces)  # the clipped mesh keeps the vertices it cut away
+    for target in _waterline_end_targets(half.vertices[used], x_v[used], eps):
+        k = int(np.searchsorted(xs, target)) - 1  # target in [xs[k], xs[k + 1])
+        if not 0 <= k <= len(xs) - 2:
+            continue
+        if _top_gap(curves[k], curves[k + 1], tol) <= WATERLINE_GAP_TOL * 2.0 * area_half:
+            continue
+        j = _move_station_to(xs, target, eps)
+        if j is not None:
+            fj, bj = _faces_spanning(face_x, xs[j:j + 1])
+            (curves[j],), (lost[j],) = _section_curves(half.vertices, half.faces, x_v, xs[j:j + 1], fj, bj, tol)
     skipped = 0.0
     for v in lost:
         skipped += v
@@ -338,6 +394,8 @@ def _structured(body: Mesh, size: float | None, count: int | None, what: str) ->
         if 2 * nx * ns > MAX_PANELS:
             raise LimitError("panel_size_m", f"{2 * nx * ns} panels for panel size {size:.4g} m, more than the limit {MAX_PANELS}")
     pts = _resample_all(curves, ns, xs)  # (nx+1, ns+1, 3)
+    if tilted:  # points on their station planes
+        pts[:, :, 0] = (xs[:, None] - cz * pts[:, :, 2]) / cx
     idx = np.arange(pts.shape[0] * pts.shape[1]).reshape(pts.shape[:2])
     a, b = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel()
     c, d = idx[1:, 1:].ravel(), idx[1:, :-1].ravel()
@@ -351,6 +409,8 @@ def _structured(body: Mesh, size: float | None, count: int | None, what: str) ->
         sec_area = _half_section_area(p)
         if sec_area > 0.25 * size**2:
             ev, ef = _end_face(p, size, sign)
+            if tilted:
+                ev[:, 0] = (xs[end] - cz * ev[:, 2]) / cx
             faces.append(ef + n_v)
             verts.append(ev)
             n_v += len(ev)
@@ -373,6 +433,64 @@ def _structured(body: Mesh, size: float | None, count: int | None, what: str) ->
         meta["warnings"].append(f"section parts off the centreplane (separate appendages or skegs) not panelled: "
                                 f"{frac:.2%} of the section area")
     return Mesh(m.vertices, m.faces, what, meta)
+
+
+#: A station is moved onto an end of the waterline's centreline only where
+#: the stations as laid out would leave a gap there above this share of the
+#: wetted area (a tenth of :data:`CLOSURE_TOL`): below it the mesh closes
+#: well inside the rule, and a moved station costs the regular mesh
+#: convergence (on the seed ship at design, where the gap is 7.8e-6, moving
+#: one took the sinkage's observed order from 2.3 to 2.1 and the side
+#: force's from 1.3 to 0.7).
+WATERLINE_GAP_TOL: float = 0.1 * CLOSURE_TOL
+
+
+def _waterline_end_targets(vertices: np.ndarray, x_v: np.ndarray, eps: float) -> list[float]:
+    """Station coordinates ``eps`` inside the two ends of the waterline's
+    centreline (its first and last corners with y = 0 and z = 0: a stem,
+    a stern counter or a transom's centre), foremost first; none if the
+    waterline never meets the centreplane. ``vertices`` (water frame) and
+    ``x_v`` (station coordinates) are those of the surface's corners; a
+    vertex is on a plane within ``1e-9`` of the hull's size."""
+    tol = 1e-9 * (1.0 + float(np.abs(vertices).max())) if len(vertices) else 0.0
+    ends = (np.abs(vertices[:, 2]) <= tol) & (np.abs(vertices[:, 1]) <= tol)
+    if not np.any(ends):
+        return []
+    sw = x_v[ends]
+    return [float(sw.max()) - eps, float(sw.min()) + eps]
+
+
+def _top_gap(lower, upper, tol: float) -> float:
+    """Projected area (m^2) of the triangle two neighbouring section curves
+    leave open between the port and starboard halves: one's last point on
+    the waterline off the centreplane (y > tol), the other's on the
+    centreplane below the waterline (z < -tol); 0 otherwise.
+
+    Why it opens: the quads joining the stations run from the one's
+    waterline point to the other's centreplane point, and their mirror
+    images do not meet that edge."""
+    if lower is None or upper is None:
+        return 0.0
+    a, b = lower[0][-1], upper[0][-1]
+    for wl, cp in ((a, b), (b, a)):
+        if abs(wl[1]) <= tol and wl[0] > tol and abs(cp[0]) <= tol and cp[1] < -tol:
+            return float(wl[0] * -cp[1])
+    return 0.0
+
+
+def _move_station_to(xs: np.ndarray, target: float, eps: float) -> int | None:
+    """Move, in place, the interior station nearest ``target`` onto it (the
+    end stations, the hull's extremities, never move: a neighbour does), and
+    return its index; None, and nothing moved, if ``target`` is within
+    ``eps`` of an end or outside."""
+    if not xs[0] + eps < target < xs[-1] - eps:
+        return None
+    j = int(np.argmin(np.abs(xs - target)))
+    j = min(max(j, 1), len(xs) - 2)
+    if not xs[j - 1] < target < xs[j + 1]:
+        return None
+    xs[j] = target
+    return j
 
 
 def _faces_spanning(face_x: np.ndarray, xs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -457,7 +575,7 @@ def _section_curves_nb(v, x_v, xs, faces, flat, bounds, tol):
 
 def _section_curve(vertices: np.ndarray, faces: np.ndarray, x_v: np.ndarray, xi: float, tol: float):
     """Half-section of the port-half surface (``faces`` on ``vertices``) by
-    the station plane x = ``xi`` (``x_v``: x of every vertex; the distances
+    the station plane x_v = ``xi`` (``x_v``: station coordinate of every vertex; the distances
     x_v - xi are those of :func:`~solvers.hull.clip.clip_below`):
     ((points (m, 2) as (y, z), cumulative arc length (m,)) chained keel ->
     waterline, or None; the area of the loops left out, m^2). ``tol``:
@@ -526,9 +644,18 @@ def _section_curve_nb(v, x_v, xi, faces, tol):
                 term[q] = pts[i, 1] * pts[j, 2] - pts[j, 1] * pts[i, 2]
             lost += 0.5 * abs(_pairwise_sum(term, 0, m))
             continue
-        # insert by first z, after equal keys (a stable sort)
+        # insert by (ends on the waterline, first z), after equal keys (a
+        # stable sort): the side shell's chain, which reaches the waterline,
+        # comes last even where a sliver at the keel starts above its first
+        # point (a bulb's underside touching the centreplane, off by more
+        # than tol from the side's start)
+        wl = abs(pts[pb, 2]) <= tol
         q = n_open
-        while q > 0 and pts[kept[cstart[open_c[q - 1]]], 2] > pts[pa, 2]:
+        while q > 0:
+            prev = kept[cstart[open_c[q - 1]]]
+            prev_wl = abs(pts[kept[cstart[open_c[q - 1] + 1] - 1], 2]) <= tol
+            if not (prev_wl and not wl) and not (prev_wl == wl and pts[prev, 2] > pts[pa, 2]):
+                break
             open_c[q] = open_c[q - 1]
             q -= 1
         open_c[q] = c

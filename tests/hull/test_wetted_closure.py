@@ -157,3 +157,105 @@ def test_half_mesh_closure_is_the_x_component(wigley_wet):
     assert abs(va[1]) > 0.1 * half.areas.sum()  # open on the centreplane by design
     assert wetted_closure(half) == pytest.approx(abs(va[0]) / half.areas.sum(), abs=1e-15)
     assert wetted_closure(half) < 1e-12
+
+
+# Off the design condition. Before the stations were square to the keel and
+# a station was put at each end of the waterline's centreline, these gave
+# (600 panels): fishing-24 2.7e-3 (T, trim +0.01), 1.4e-3 (T, -0.01), 5.2e-3
+# (1.1 T, +0.01); mega-jumbo 5.3e-4 (1.1 T, +0.01); dtc 1.2e-3 (T, +0.01); and
+# before the side shell's chain was put last, the FHR model 2.2e-3 (1.1 T,
+# +0.01), where a keel sliver started above the side's first point.
+OFF_DESIGN = [(1.0, -0.01), (1.0, 0.01), (1.1, 0.01), (0.8, -0.01)]
+
+
+@pytest.mark.parametrize("name", ["fishing-24", "mega-jumbo", "dtc", "fhr"])
+@pytest.mark.parametrize("draft_factor, trim_rad", OFF_DESIGN)
+def test_off_design_panellings_close(name, draft_factor, trim_rad, request):
+    v = request.getfixturevalue("fhr") if name == "fhr" else None
+    if name == "dtc":
+        request.getfixturevalue("hull_data_dir")
+    v = v or load_vessel(name)
+    wet = panel_wetted_hull(v.hull.mesh, draft_factor * v.draft_m, n_panels=600, trim_rad=trim_rad)
+    # measured at most 2.8e-5: a waterline-end gap under WATERLINE_GAP_TOL (a
+    # tenth of the rule) is left as laid out, plus the panels' round-off
+    assert wetted_closure(wet) < 0.2 * CLOSURE_TOL
+    assert _inward_port_panels(wet) == 0
+    assert wet.meta["warnings"] == []
+    # the panels hold the hull's displacement at that position (V = int z n_z dS,
+    # the lid z = 0 adds nothing) less what 600 panels' chords lose inside
+    # convex sections: 0.7..2.6 % here, upright or trimmed (2.6 %: the FHR
+    # model at 0.8 T trimmed by the stern, 4 girth panels instead of 5)
+    vol = float(np.sum(wet.centers[:, 2] * wet.area_vectors[:, 2]))
+    ref = hydrostatics(v.hull.mesh, draft_factor * v.draft_m, trim_rad=trim_rad).displacement_m3
+    assert -0.03 < vol / ref - 1.0 < 0.0
+
+
+def test_trimmed_transom_is_one_station_square_to_the_keel():
+    """fishing-24 has a transom square to its keel: trimmed by the head its
+    end face is flat in a plane of constant ship-frame x, and every corner of
+    the aftmost station lies in it."""
+    v = load_vessel("fishing-24")
+    trim = 0.01
+    wet = panel_wetted_hull(v.hull.mesh, v.draft_m, n_panels=600, trim_rad=trim)
+    axis = np.array([np.cos(trim), 0.0, -np.sin(trim)])  # the ship's x axis in the water frame
+    along = wet.normals @ axis
+    transom = along < -0.999
+    assert transom.sum() >= 4
+    x_ship = wet.vertices[np.unique(wet.faces[transom])] @ axis
+    assert np.ptp(x_ship) < 1e-9 * v.lpp_m
+    assert x_ship.min() == pytest.approx((wet.vertices @ axis).min(), abs=1e-9 * v.lpp_m)
+    # its area is the immersed transom's: the port half-breadth there times about the immersion
+    assert wet.areas[transom].sum() > 0.1
+
+
+def test_moving_a_station_onto_a_waterline_end():
+    """Synthetic: the waterline's centreline ends at x = 9.3 (a stem, aft of a
+    bulb reaching 10) and at x = 0 (the extremity: a transom, nothing to do).
+    The station nearest 9.3 moves onto it; the end stations never move."""
+    from solvers.hull.panelling import _move_station_to, _waterline_end_targets
+    v = np.array([[9.3, 0.0, 0.0], [9.0, 0.2, 0.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0],   # waterline
+                  [10.0, 0.0, -2.0], [5.0, 0.0, -3.0]])                                  # bulb nose, keel
+    eps = 1e-5
+    assert _waterline_end_targets(v, v[:, 0], eps) == [9.3 - eps, 0.0 + eps]
+    assert _waterline_end_targets(v[[1, 4, 5]], v[[1, 4, 5], 0], eps) == []  # never on the centreplane
+    xs = np.linspace(0.0, 10.0, 11)
+    out = xs.copy()
+    assert _move_station_to(out, 9.3 - eps, eps) == 9
+    assert out[9] == 9.3 - eps and np.array_equal(np.delete(out, 9), np.delete(xs, 9))
+    out = xs.copy()  # within the last interval: the last interior station moves, not the end one
+    assert _move_station_to(out, 9.8, eps) == 9 and out[9] == 9.8 and out[-1] == 10.0
+    out = xs.copy()  # at an extremity: nothing moves
+    assert _move_station_to(out, 0.0 + eps, eps) is None and np.array_equal(out, xs)
+
+
+def test_a_station_moves_only_where_the_halves_would_not_meet(monkeypatch, hull_data_dir):
+    """dtc at its draught trimmed 0.01 by the head: its stem and its stern
+    counter meet the waterline between stations, and without a station
+    there the halves leave triangles open (closure 1.3e-3, over the rule).
+    mega-jumbo at its design condition leaves 7.8e-6 of the wetted area
+    open, under a tenth of the rule: its mesh is the one laid out without
+    moving any station."""
+    import solvers.hull.panelling as panelling
+    v = load_vessel("dtc")
+    off = dict(hull_mesh=v.hull.mesh, draft_m=v.draft_m, n_panels=600, trim_rad=0.01)
+    mj = load_vessel("mega-jumbo")
+    moved = panel_wetted_hull(**off)
+    design = panel_wetted_hull(mj.hull.mesh, mj.draft_m, n_panels=MESH_DENSITIES["medium"])
+    monkeypatch.setattr(panelling, "WATERLINE_GAP_TOL", float("inf"))  # never move
+    assert wetted_closure(panel_wetted_hull(**off)) > CLOSURE_TOL
+    assert wetted_closure(moved) < 0.1 * CLOSURE_TOL
+    plain = panel_wetted_hull(mj.hull.mesh, mj.draft_m, n_panels=MESH_DENSITIES["medium"])
+    assert np.array_equal(plain.vertices, design.vertices) and np.array_equal(plain.faces, design.faces)
+
+
+def test_deck_awash_is_warned_of(hull_data_dir):
+    """kcs-model's mesh is cut at its waterline: trimmed by the head its
+    foredeck goes under; upright at its draught it does not."""
+    v = load_vessel("kcs-model")
+    up = panel_wetted_hull(v.hull.mesh, v.draft_m, n_panels=600)
+    assert not any("awash" in w for w in up.meta["warnings"])
+    trimmed = panel_wetted_hull(v.hull.mesh, v.draft_m, n_panels=600, trim_rad=0.01)
+    (w,) = [w for w in trimmed.meta["warnings"] if "awash" in w]
+    assert "deck" in w and "x = " in w
+    f24 = load_vessel("fishing-24")
+    assert panel_wetted_hull(f24.hull.mesh, f24.draft_m, n_panels=600, trim_rad=0.01).meta["warnings"] == []
