@@ -339,11 +339,10 @@ def _structured(body: Mesh, size: float | None, count: int | None, what: str,
     ``cx x + cz z = const`` for ``station_axis = (cx, cz)`` (a unit vector;
     the default, planes x = const; a trimmed hull's are square to its keel)."""
     cx, cz = station_axis
-    tilted = cz != 0.0
     half = clip_below(body, (0.0, -1.0, 0.0), 0.0).mesh  # keep y > 0
     # station coordinate of every vertex
-    x_v = half.vertices @ np.array([cx, 0.0, cz] if tilted else [1.0, 0.0, 0.0])
-    face_x = x_v[half.faces] if tilted else half.vertices[:, 0][half.faces]  # (n, 4) corner station coordinate
+    x_v = half.vertices @ np.array([cx, 0.0, cz])
+    face_x = x_v[half.faces]  # (n, 4) corner station coordinate
     xmin, xmax = float(face_x.min()), float(face_x.max())
     length = xmax - xmin
     area_half = _surface_area(half.vertices, half.faces)  # = half.surface_area
@@ -374,17 +373,18 @@ def _structured(body: Mesh, size: float | None, count: int | None, what: str,
     # centreplane (just beyond it, or at the end itself, the section may lose
     # its upper part where the stem or counter meets the waterline above a
     # bulb neck or a skeg)
-    used = np.unique(half.faces)  # the clipped mesh keeps the vertices it cut away
-    for target in _waterline_end_targets(half.vertices[used], x_v[used], eps):
-        k = int(np.searchsorted(xs, target)) - 1  # target in [xs[k], xs[k + 1])
-        if not 0 <= k <= len(xs) - 2:
-            continue
-        if _top_gap(curves[k], curves[k + 1], tol) <= WATERLINE_GAP_TOL * 2.0 * area_half:
-            continue
-        j = _move_station_to(xs, target, eps)
-        if j is not None:
-            fj, bj = _faces_spanning(face_x, xs[j:j + 1])
-            (curves[j],), (lost[j],) = _section_curves(half.vertices, half.faces, x_v, xs[j:j + 1], fj, bj, tol)
+    gaps = [_top_gap(curves[k], curves[k + 1], tol) for k in range(len(xs) - 1)]
+    limit = WATERLINE_GAP_TOL * 2.0 * area_half
+    if max(gaps) > limit:
+        used = np.unique(half.faces)  # the clipped mesh keeps the vertices it cut away
+        for target in _waterline_end_targets(half.vertices[used], x_v[used], eps, tol):
+            k = int(np.searchsorted(xs, target)) - 1  # target in [xs[k], xs[k + 1])
+            if not (0 <= k <= len(xs) - 2 and gaps[k] > limit):
+                continue
+            j = _move_station_to(xs, target, eps)
+            if j is not None:
+                fj, bj = _faces_spanning(face_x, xs[j:j + 1])
+                (curves[j],), (lost[j],) = _section_curves(half.vertices, half.faces, x_v, xs[j:j + 1], fj, bj, tol)
     skipped = 0.0
     for v in lost:
         skipped += v
@@ -394,8 +394,7 @@ def _structured(body: Mesh, size: float | None, count: int | None, what: str,
         if 2 * nx * ns > MAX_PANELS:
             raise LimitError("panel_size_m", f"{2 * nx * ns} panels for panel size {size:.4g} m, more than the limit {MAX_PANELS}")
     pts = _resample_all(curves, ns, xs)  # (nx+1, ns+1, 3)
-    if tilted:  # points on their station planes
-        pts[:, :, 0] = (xs[:, None] - cz * pts[:, :, 2]) / cx
+    pts[:, :, 0] = (xs[:, None] - cz * pts[:, :, 2]) / cx  # points on their station planes
     idx = np.arange(pts.shape[0] * pts.shape[1]).reshape(pts.shape[:2])
     a, b = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel()
     c, d = idx[1:, 1:].ravel(), idx[1:, :-1].ravel()
@@ -409,8 +408,7 @@ def _structured(body: Mesh, size: float | None, count: int | None, what: str,
         sec_area = _half_section_area(p)
         if sec_area > 0.25 * size**2:
             ev, ef = _end_face(p, size, sign)
-            if tilted:
-                ev[:, 0] = (xs[end] - cz * ev[:, 2]) / cx
+            ev[:, 0] = (xs[end] - cz * ev[:, 2]) / cx
             faces.append(ef + n_v)
             verts.append(ev)
             n_v += len(ev)
@@ -445,14 +443,13 @@ def _structured(body: Mesh, size: float | None, count: int | None, what: str,
 WATERLINE_GAP_TOL: float = 0.1 * CLOSURE_TOL
 
 
-def _waterline_end_targets(vertices: np.ndarray, x_v: np.ndarray, eps: float) -> list[float]:
+def _waterline_end_targets(vertices: np.ndarray, x_v: np.ndarray, eps: float, tol: float) -> list[float]:
     """Station coordinates ``eps`` inside the two ends of the waterline's
     centreline (its first and last corners with y = 0 and z = 0: a stem,
     a stern counter or a transom's centre), foremost first; none if the
     waterline never meets the centreplane. ``vertices`` (water frame) and
     ``x_v`` (station coordinates) are those of the surface's corners; a
-    vertex is on a plane within ``1e-9`` of the hull's size."""
-    tol = 1e-9 * (1.0 + float(np.abs(vertices).max())) if len(vertices) else 0.0
+    corner within ``tol`` of a plane is on it."""
     ends = (np.abs(vertices[:, 2]) <= tol) & (np.abs(vertices[:, 1]) <= tol)
     if not np.any(ends):
         return []
@@ -652,11 +649,12 @@ def _section_curve_nb(v, x_v, xi, faces, tol):
         wl = abs(pts[pb, 2]) <= tol
         q = n_open
         while q > 0:
-            prev = kept[cstart[open_c[q - 1]]]
-            prev_wl = abs(pts[kept[cstart[open_c[q - 1] + 1] - 1], 2]) <= tol
-            if not (prev_wl and not wl) and not (prev_wl == wl and pts[prev, 2] > pts[pa, 2]):
+            prev = open_c[q - 1]
+            prev_wl = abs(pts[kept[cstart[prev + 1] - 1], 2]) <= tol
+            prev_after = prev_wl > wl or (prev_wl == wl and pts[kept[cstart[prev]], 2] > pts[pa, 2])
+            if not prev_after:
                 break
-            open_c[q] = open_c[q - 1]
+            open_c[q] = prev
             q -= 1
         open_c[q] = c
         n_open += 1

@@ -204,8 +204,12 @@ def test_trimmed_transom_is_one_station_square_to_the_keel():
     x_ship = wet.vertices[np.unique(wet.faces[transom])] @ axis
     assert np.ptp(x_ship) < 1e-9 * v.lpp_m
     assert x_ship.min() == pytest.approx((wet.vertices @ axis).min(), abs=1e-9 * v.lpp_m)
-    # its area is the immersed transom's: the port half-breadth there times about the immersion
-    assert wet.areas[transom].sum() > 0.1
+    # its area is the immersed transom's, from the exact clip of the hull at that trim
+    # (0.578 against 0.580 m^2; before, the sliver station lost the end face: 0)
+    wm = Mesh(to_water_frame(v.hull.mesh.vertices, v.draft_m, 0.0, trim), v.hull.mesh.faces)
+    clip = clip_below(wm, (0.0, 0.0, 1.0), 0.0).mesh
+    exact = clip.areas[clip.normals @ axis < -0.999].sum()
+    assert wet.areas[transom].sum() == pytest.approx(exact, rel=0.01)
 
 
 def test_moving_a_station_onto_a_waterline_end():
@@ -216,8 +220,8 @@ def test_moving_a_station_onto_a_waterline_end():
     v = np.array([[9.3, 0.0, 0.0], [9.0, 0.2, 0.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0],   # waterline
                   [10.0, 0.0, -2.0], [5.0, 0.0, -3.0]])                                  # bulb nose, keel
     eps = 1e-5
-    assert _waterline_end_targets(v, v[:, 0], eps) == [9.3 - eps, 0.0 + eps]
-    assert _waterline_end_targets(v[[1, 4, 5]], v[[1, 4, 5], 0], eps) == []  # never on the centreplane
+    assert _waterline_end_targets(v, v[:, 0], eps, 1e-12) == [9.3 - eps, 0.0 + eps]
+    assert _waterline_end_targets(v[[1, 4, 5]], v[[1, 4, 5], 0], eps, 1e-12) == []  # never on the centreplane
     xs = np.linspace(0.0, 10.0, 11)
     out = xs.copy()
     assert _move_station_to(out, 9.3 - eps, eps) == 9
