@@ -328,12 +328,10 @@ def stretched_vessel(v, lpp_m: float, beam_m: float, draft_m: float, gm_m: float
 def wetted_closure_m2(v) -> tuple[float, float]:
     """|sum n_x A| of the medium wetted panels and of the exact clip of the
     hull below the waterline (m^2)."""
-    from solvers.hull.clip import clip_below
-    from solvers.hull.panelling import to_water_frame
+    from solvers.hull.hydrostatics import clip_at_waterline
 
     wet = panel_wetted_hull(v.hull.mesh, v.draft_m, n_panels=MESH_DENSITIES["medium"])
-    wm = Mesh(to_water_frame(v.hull.mesh.vertices, v.draft_m, 0.0, 0.0), v.hull.mesh.faces)
-    clip = clip_below(wm, (0.0, 0.0, 1.0), 0.0).mesh
+    clip = clip_at_waterline(v.hull.mesh, v.draft_m).mesh
     return (abs(float(wet.normals[:, 0] @ wet.areas)), abs(float(clip.normals[:, 0] @ clip.areas)))
 
 

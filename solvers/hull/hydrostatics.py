@@ -129,6 +129,13 @@ def volume_integrals(wet: Mesh) -> dict:
             for q, k in enumerate(("v", "mx", "my", "mz", "wetted"))}
 
 
+@njit(cache=True, inline="always")
+def _cross(u0, u1, u2, w0, w1, w2):
+    """u x w, componentwise (the operations of the written-out formula, so
+    that the kernels calling it keep their results to the last bit)."""
+    return u1 * w2 - u2 * w1, u2 * w0 - u0 * w2, u0 * w1 - u1 * w0
+
+
 @njit(cache=True)
 def _volume_terms(vert, tri):
     """(5, n) per-triangle terms of :func:`volume_integrals` (v, mx, my, mz, wetted area)."""
@@ -140,11 +147,9 @@ def _volume_terms(vert, tri):
         for j in range(3):
             for c in range(3):
                 t[j, c] = vert[tri[k, j], c]
-        e10, e11, e12 = t[1, 0] - t[0, 0], t[1, 1] - t[0, 1], t[1, 2] - t[0, 2]
-        e20, e21, e22 = t[2, 0] - t[0, 0], t[2, 1] - t[0, 1], t[2, 2] - t[0, 2]
-        a0 = 0.5 * (e11 * e22 - e12 * e21)
-        a1 = 0.5 * (e12 * e20 - e10 * e22)
-        a2 = 0.5 * (e10 * e21 - e11 * e20)
+        c0, c1, c2 = _cross(t[1, 0] - t[0, 0], t[1, 1] - t[0, 1], t[1, 2] - t[0, 2],
+                            t[2, 0] - t[0, 0], t[2, 1] - t[0, 1], t[2, 2] - t[0, 2])
+        a0, a1, a2 = 0.5 * c0, 0.5 * c1, 0.5 * c2
         for j in range(3):
             for c in range(3):
                 m[j, c] = 0.5 * (t[j, c] + t[(j + 1) % 3, c])

@@ -36,7 +36,7 @@ from numba import njit
 from ..errors import InputError, LimitError, require_finite, require_positive_finite
 from .checks import drop_unused, normalise_faces, weld
 from .clip import _chain_compact, _plane_section_nb, clip_below
-from .hydrostatics import _pairwise_sum, to_water_frame
+from .hydrostatics import _cross, _pairwise_sum, to_water_frame
 from .mesh import Mesh
 
 #: Target panel counts (both sides) on the wetted hull of a ship.
@@ -193,13 +193,10 @@ def _panel_areas(vert, faces):
     """Areas of :attr:`Mesh.areas`: the norm of half the diagonals' cross product."""
     out = np.empty(faces.shape[0])
     for k in range(faces.shape[0]):
-        a0, a1, a2 = vert[faces[k, 2], 0] - vert[faces[k, 0], 0], vert[faces[k, 2], 1] - vert[faces[k, 0], 1], \
-            vert[faces[k, 2], 2] - vert[faces[k, 0], 2]
-        b0, b1, b2 = vert[faces[k, 3], 0] - vert[faces[k, 1], 0], vert[faces[k, 3], 1] - vert[faces[k, 1], 1], \
-            vert[faces[k, 3], 2] - vert[faces[k, 1], 2]
-        x = 0.5 * (a1 * b2 - a2 * b1)
-        y = 0.5 * (a2 * b0 - a0 * b2)
-        z = 0.5 * (a0 * b1 - a1 * b0)
+        c0, c1, c2 = _cross(vert[faces[k, 2], 0] - vert[faces[k, 0], 0], vert[faces[k, 2], 1] - vert[faces[k, 0], 1],
+                            vert[faces[k, 2], 2] - vert[faces[k, 0], 2], vert[faces[k, 3], 0] - vert[faces[k, 1], 0],
+                            vert[faces[k, 3], 1] - vert[faces[k, 1], 1], vert[faces[k, 3], 2] - vert[faces[k, 1], 2])
+        x, y, z = 0.5 * c0, 0.5 * c1, 0.5 * c2
         out[k] = math.sqrt(x * x + y * y + z * z)
     return out
 
@@ -233,21 +230,16 @@ def _volume_estimate(vert, faces):
         for j in range(4):
             for q in range(3):
                 c[j, q] = vert[faces[k, j], q]
-        d00, d01, d02 = c[2, 0] - c[0, 0], c[2, 1] - c[0, 1], c[2, 2] - c[0, 2]
-        d10, d11, d12 = c[3, 0] - c[1, 0], c[3, 1] - c[1, 1], c[3, 2] - c[1, 2]
-        a0 = 0.5 * (d01 * d12 - d02 * d11)
-        a1 = 0.5 * (d02 * d10 - d00 * d12)
-        a2 = 0.5 * (d00 * d11 - d01 * d10)
+        d0, d1, d2 = _cross(c[2, 0] - c[0, 0], c[2, 1] - c[0, 1], c[2, 2] - c[0, 2],
+                            c[3, 0] - c[1, 0], c[3, 1] - c[1, 1], c[3, 2] - c[1, 2])
+        a0, a1, a2 = 0.5 * d0, 0.5 * d1, 0.5 * d2
         tri = faces[k, 3] == faces[k, 2]
         for s in range(1 if tri else 2):  # split along 0-2 (s = 0) and 1-3 (s = 1)
             i0, i1, i2, i3 = s, s + 1, (s + 2) % 4, (s + 3) % 4
             for h in range(2):
                 ib, ic = (i1, i2) if h == 0 else (i2, i3)
-                u0, u1, u2 = c[ib, 0] - c[i0, 0], c[ib, 1] - c[i0, 1], c[ib, 2] - c[i0, 2]
-                w0, w1, w2 = c[ic, 0] - c[i0, 0], c[ic, 1] - c[i0, 1], c[ic, 2] - c[i0, 2]
-                x0 = u1 * w2 - u2 * w1
-                x1 = u2 * w0 - u0 * w2
-                x2 = u0 * w1 - u1 * w0
+                x0, x1, x2 = _cross(c[ib, 0] - c[i0, 0], c[ib, 1] - c[i0, 1], c[ib, 2] - c[i0, 2],
+                                    c[ic, 0] - c[i0, 0], c[ic, 1] - c[i0, 1], c[ic, 2] - c[i0, 2])
                 t[h] = 0.5 * math.sqrt(x0 * x0 + x1 * x1 + x2 * x2)
             tt = t[0] + t[1]
             for q in range(3):
@@ -379,7 +371,8 @@ def _structured(body: Mesh, size: float | None, count: int | None, what: str,
         used = np.unique(half.faces)  # the clipped mesh keeps the vertices it cut away
         for target in _waterline_end_targets(half.vertices[used], x_v[used], eps, tol):
             k = int(np.searchsorted(xs, target)) - 1  # target in [xs[k], xs[k + 1])
-            if not (0 <= k <= len(xs) - 2 and gaps[k] > limit):
+            # the pair's gap anew: the other end's move may have changed its curves
+            if not (0 <= k <= len(xs) - 2 and _top_gap(curves[k], curves[k + 1], tol) > limit):
                 continue
             j = _move_station_to(xs, target, eps)
             if j is not None:

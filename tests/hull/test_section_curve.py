@@ -15,7 +15,11 @@ from .conftest import make_box
 
 
 def _section_curve_by_arrays(sub: Mesh, xi: float, tol: float):
-    """The section as the panelling computed it before (clip, chain, join)."""
+    """The section as the panelling computes it, by array code (clip, chain,
+    join by (reaches the waterline, first z)). The end-to-start linking of
+    chains meeting on the centreplane (_follow_ends, tested on its own in
+    test_wetted_closure.py) is not repeated here: no section of these hulls
+    has such a pinch."""
     cut = clip_below(sub, (1.0, 0.0, 0.0), xi)
     if len(cut.segments) == 0:
         return None, 0.0
@@ -31,7 +35,7 @@ def _section_curve_by_arrays(sub: Mesh, xi: float, tol: float):
         opens.append(ch[:, 1:])
     if not opens:
         return None, lost
-    opens.sort(key=lambda c: c[0, 1])
+    opens.sort(key=lambda c: (bool(abs(c[-1, 1]) <= tol), c[0, 1]))  # stable, as the numba insertion
     yz = np.vstack(opens)
     yz[np.abs(yz[:, 0]) < tol, 0] = 0.0
     keep = np.ones(len(yz), bool)

@@ -22,10 +22,8 @@ def test_upright_hydrostatics_equal_a_fresh_computation():
 def test_upright_hydrostatics_follow_draft_and_hull():
     v = load_vessel("mega-jumbo")
     deeper = replace(v, draft_m=0.9 * v.draft_m)
-    assert deeper.upright_hydrostatics().displacement_m3 == pytest.approx(
-        hydrostatics(v.hull.mesh, 0.9 * v.draft_m).displacement_m3, rel=1e-14)
+    assert deeper.upright_hydrostatics().displacement_m3 == hydrostatics(v.hull.mesh, 0.9 * v.draft_m).displacement_m3
     assert deeper.upright_hydrostatics().displacement_m3 < v.upright_hydrostatics().displacement_m3
     moved = replace(v, hull=replace(v.hull, mesh=v.hull.mesh.translated(dz=1.0)))
-    assert moved.upright_hydrostatics().displacement_m3 == pytest.approx(
-        hydrostatics(moved.hull.mesh, v.draft_m).displacement_m3, rel=1e-14)
+    assert moved.upright_hydrostatics().displacement_m3 == hydrostatics(moved.hull.mesh, v.draft_m).displacement_m3
     assert moved.upright_hydrostatics().displacement_m3 < v.upright_hydrostatics().displacement_m3

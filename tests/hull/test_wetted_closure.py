@@ -18,7 +18,7 @@ import pytest
 from solvers.errors import InputError
 from solvers.hull.analytic import wigley
 from solvers.hull.clip import clip_below
-from solvers.hull.hydrostatics import hydrostatics, to_water_frame
+from solvers.hull.hydrostatics import clip_at_waterline, hydrostatics
 from solvers.hull.mesh import Mesh
 from solvers.hull.panelling import (CLOSURE_TOL, MESH_DENSITIES, _follow_ends, _section_curve, check_closed,
                                     panel_wetted_hull, wetted_closure)
@@ -64,8 +64,7 @@ def test_fhr_pinched_section_runs_keel_to_waterline(fhr):
     """The section through the pinch is two chains meeting on the
     centreplane; joined end to start they run from the keel up to the
     waterline (before, the curve ended back at the keel, z = -0.176 m)."""
-    wm = Mesh(to_water_frame(fhr.hull.mesh.vertices, fhr.draft_m, 0.0, 0.0), fhr.hull.mesh.faces)
-    half = clip_below(clip_below(wm, (0.0, 0.0, 1.0), 0.0).mesh, (0.0, -1.0, 0.0), 0.0).mesh
+    half = clip_below(clip_at_waterline(fhr.hull.mesh, fhr.draft_m).mesh, (0.0, -1.0, 0.0), 0.0).mesh
     tol = 1e-9 * (1.0 + float(np.abs(half.vertices).max()))
     near = np.nonzero(np.abs(half.vertices[half.faces][:, :, 0] - FHR_PINCH_X_M).min(axis=1) < 0.02)[0]
     (yz, sl), lost = _section_curve(half.vertices, half.faces[near], half.vertices[:, 0], FHR_PINCH_X_M, tol)
@@ -206,8 +205,7 @@ def test_trimmed_transom_is_one_station_square_to_the_keel():
     assert x_ship.min() == pytest.approx((wet.vertices @ axis).min(), abs=1e-9 * v.lpp_m)
     # its area is the immersed transom's, from the exact clip of the hull at that trim
     # (0.578 against 0.580 m^2; before, the sliver station lost the end face: 0)
-    wm = Mesh(to_water_frame(v.hull.mesh.vertices, v.draft_m, 0.0, trim), v.hull.mesh.faces)
-    clip = clip_below(wm, (0.0, 0.0, 1.0), 0.0).mesh
+    clip = clip_at_waterline(v.hull.mesh, v.draft_m, 0.0, trim).mesh
     exact = clip.areas[clip.normals @ axis < -0.999].sum()
     assert wet.areas[transom].sum() == pytest.approx(exact, rel=0.01)
 
