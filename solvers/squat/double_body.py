@@ -48,7 +48,7 @@ from ..errors import InputError, LimitError
 from ..hull.mesh import Mesh
 from .green import (RHO_MODAL, column_table, green_params, near_image_maps, own_family_far_s, own_family_log_s,
                     own_family_table_s, remainder_w, wall_family_far_s)
-from .far_walls import LowRank, aca as _aca, far_wall_blocks, periodic_wall_low_rank
+from .far_walls import aca as _aca, far_wall_blocks, periodic_wall_low_rank
 from .kernels import _G0, _G1, MID_RATIO, bilinear_gauss_node, panel_arrays, panel_centers, panel_sd_q
 from .mirror import DenseOwnBlock, MirrorSymmetricOwnBlock
 

@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit, prange
 from scipy.sparse import csr_matrix
 
-from .green import RHO_MODAL, _ln_ratio, _wall_log_mode, ln_ratio_grad, remainder_w
+from .green import RHO_MODAL, _ln_ratio, _wall_log_mode, ln_ratio_grad, remainder_w, wall_column_near, wall_log_pair
 
 
 class LowRank:
@@ -139,23 +139,8 @@ def _log_block(fx, C, N, A, h, W, y0, which, out):
         for j in range(C.shape[0]):
             xi = fx[i, 0] - C[j, 0]
             eta = fx[i, 1] + C[j, 1] + 2.0 * y0 - W
-            val, dxi, deta = _wall_log_mode(xi, eta, h, W)
-            if which == 0:
-                out[i, j] = A[j] * val * inv4pi
-            else:
-                # d/dc along n: d xi/dc0 = -1, d eta/dc1 = +1
-                out[i, j] = A[j] * (-dxi * N[j, 0] + deta * N[j, 1]) * inv4pi
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _near_column(xi, eta, h, W):
-    """True if a wall-image column of the pair lies within RHO_MODAL h."""
-    mstar = round(eta / (2.0 * W))
-    for dm in range(-1, 2):
-        e = eta - 2.0 * W * (mstar + dm)
-        if xi * xi + e * e < (RHO_MODAL * h) ** 2:
-            return True
-    return False
+            val, dval = wall_log_pair(xi, eta, N[j, 0], N[j, 1], h, W)
+            out[i, j] = A[j] * (val if which == 0 else dval) * inv4pi
 
 
 @njit(cache=True, nogil=True)
@@ -183,7 +168,7 @@ def _near_pairs(C, h, W, y0):
             b = np.searchsorted(ys, centre + r)
             for q in range(a, b):
                 j = order[q]
-                if _near_column(C[i, 0] - C[j, 0], C[i, 1] + C[j, 1] + 2.0 * y0 - W, h, W):
+                if wall_column_near(C[i, 0] - C[j, 0], C[i, 1] + C[j, 1] + 2.0 * y0 - W, h, W):
                     buf[nb] = j
                     nb += 1
         if nnz + nb > cap:

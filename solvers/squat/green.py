@@ -279,19 +279,35 @@ def _wall_log_mode(xi, eta, h, W):
 
 
 @njit(cache=True, nogil=True, inline="always")
+def wall_column_near(xi, eta, h, W):
+    """True if a wall-image column of the pair (xi = x0 - c0, eta = x1 + c1
+    + 2 y0 - W) lies within RHO_MODAL h: there its evanescent modes matter."""
+    mstar = round(eta / (2.0 * W))
+    for dm in range(-1, 2):
+        e = eta - 2.0 * W * (mstar + dm)
+        if xi * xi + e * e < (RHO_MODAL * h) ** 2:
+            return True
+    return False
+
+
+@njit(cache=True, nogil=True, inline="always")
+def wall_log_pair(xi, eta, n0, n1, h, W):
+    """The walls' log mode at a pair and its derivative along the source
+    normal n (d xi/dc0 = -1, d eta/dc1 = +1)."""
+    val, dval_dxi, dval_deta = _wall_log_mode(xi, eta, h, W)
+    return val, -dval_dxi * n0 + dval_deta * n1
+
+
+@njit(cache=True, nogil=True, inline="always")
 def wall_family_far_s(x0, x1, c0, c1, n0, n1, h, W, y0):
     """:func:`wall_family_far` on scalars (field point x, source point c,
     source normal n; no array views in assembly loops)."""
     xi = x0 - c0
     eta = x1 + c1 + 2.0 * y0 - W
-    mstar = round(eta / (2.0 * W))
-    for dm in range(-1, 2):
-        e = eta - 2.0 * W * (mstar + dm)
-        if xi * xi + e * e < (RHO_MODAL * h) ** 2:
-            return 0.0, 0.0, False
-    val, dval_dxi, dval_deta = _wall_log_mode(xi, eta, h, W)
-    # source derivatives: d xi/dc0 = -1, d eta/dc1 = +1
-    return val, -dval_dxi * n0 + dval_deta * n1, True
+    if wall_column_near(xi, eta, h, W):
+        return 0.0, 0.0, False
+    val, dval = wall_log_pair(xi, eta, n0, n1, h, W)
+    return val, dval, True
 
 
 @njit(cache=True)
@@ -453,7 +469,6 @@ def own_family_table_s(x0, x1, x2, c0, c1, c2, n0, n1, n2, kind, h, W, tab, zmin
         kk = math.pi / (2.0 * W)
         a = kk * xi
         b = kk * eta
-        r2 = a * a + b * b
         val += -(_ln_ratio(a, b) + 2.0 * math.log(kk)) / h
         fa, fb = ln_ratio_grad(a, b)
         # d/dc: a = k (x0 - c0), b = k (x1 - c1)

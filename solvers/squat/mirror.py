@@ -41,10 +41,12 @@ class MirrorSymmetricOwnBlock:
             raise ValueError("rows must hold exactly one panel of every mirror pair plus the self-mirror panels")
         self_mirror = self.mirror[self.rows] == self.rows
         self._p = self.rows[~self_mirror]
+        self._mp = self.mirror[self._p]
         self._z = self.rows[self_mirror]
         self._pos = np.full(self.n, -1)
         self._pos[self.rows] = np.arange(len(self.rows))
         self._lu_s = self._lu_a = None
+        self._full = None
 
     @classmethod
     def applies(cls, rows: np.ndarray, mirror: np.ndarray) -> bool:
@@ -64,6 +66,7 @@ class MirrorSymmetricOwnBlock:
             raise RuntimeError("add_low_rank after factorise")
         self.S_half += S_low.U[self.rows] @ S_low.V.T
         self.D_half += D_low.U[self.rows] @ D_low.V.T
+        self._full = None
 
     @property
     def factorised(self) -> bool:
@@ -73,17 +76,17 @@ class MirrorSymmetricOwnBlock:
         """LU of the symmetric and antisymmetric halves (once)."""
         if self._lu_s is not None:
             return
-        p, z = self._p, self._z
-        mp = self.mirror[p]
+        p, mp, z = self._p, self._mp, self._z
         dp = self.D_half[self._pos[p]]
         dz = self.D_half[self._pos[z]]
         n_p = len(p)
         ms = np.empty((n_p + len(z), n_p + len(z)))
-        ms[:n_p, :n_p] = dp[:, p] + dp[:, mp]
+        direct, mirrored = dp[:, p], dp[:, mp]
+        ms[:n_p, :n_p] = direct + mirrored
         ms[:n_p, n_p:] = dp[:, z]
         ms[n_p:, :n_p] = dz[:, p] + dz[:, mp]
         ms[n_p:, n_p:] = dz[:, z]
-        ma = dp[:, p] - dp[:, mp]
+        ma = direct - mirrored
         self._lu_s = lu_factor(ms, overwrite_a=True, check_finite=False)
         self._lu_a = lu_factor(ma, overwrite_a=True, check_finite=False) if n_p else None
 
@@ -99,8 +102,7 @@ class MirrorSymmetricOwnBlock:
         """D0^-1 v (v of shape (n,) or (n, k))."""
         self.factorise()
         v = np.asarray(v)
-        p, z = self._p, self._z
-        mp = self.mirror[p]
+        p, mp, z = self._p, self._mp, self._z
         n_p = len(p)
         vs = np.concatenate([0.5 * (v[p] + v[mp]), v[z]])
         xs = lu_solve(self._lu_s, vs, check_finite=False)
@@ -113,14 +115,17 @@ class MirrorSymmetricOwnBlock:
         return x
 
     def full(self) -> tuple[np.ndarray, np.ndarray]:
-        """(S0, D0) as whole n x n matrices."""
-        out = []
-        for half in (self.S_half, self.D_half):
-            m = np.empty((self.n, self.n))
-            m[self.mirror[self.rows]] = half[:, self.mirror]
-            m[self.rows] = half
-            out.append(m)
-        return out[0], out[1]
+        """(S0, D0) as whole n x n matrices, built once (the panelled canal
+        asks for them at every offset); not to be modified."""
+        if self._full is None:
+            out = []
+            for half in (self.S_half, self.D_half):
+                m = np.empty((self.n, self.n))
+                m[self.mirror[self.rows]] = half[:, self.mirror]
+                m[self.rows] = half
+                out.append(m)
+            self._full = (out[0], out[1])
+        return self._full
 
 
 class DenseOwnBlock:

@@ -71,7 +71,9 @@ def test_far_wall_cross_approximation_matches_full_blocks(offset):
     aca = DoubleBodySolver(m, canal)
     assert not aca.walls_are_near(offset)
     sw, dw = aca.wall_matrices(offset)
-    assert isinstance(sw, LowRankPlusSparse) and sw.rank <= m.n_panels // 10
+    # ranks 16 (30 m) and 28-30 (80 m): a bound below the cross approximation's own cap
+    # (n // LOW_RANK_FRACTION = 64, above which it gives up)
+    assert isinstance(sw, LowRankPlusSparse) and sw.rank <= m.n_panels // 20
     assert (sw.sparse.nnz > 0) == (offset == 80.0)
     sf, df = full.wall_matrices(offset)
     assert np.linalg.norm(sf - sw.dense()) < 1e-7 * np.linalg.norm(sf)
@@ -144,12 +146,13 @@ def test_near_wall_pairs_equal_the_brute_force_pattern(width, depth, offset):
     canals put several wall periods inside the 5 h window (a panel then
     falls in more than one window)."""
     from solvers.hull.analytic import wigley
-    from solvers.squat.far_walls import _near_column, _near_pairs
+    from solvers.squat.far_walls import _near_pairs
+    from solvers.squat.green import wall_column_near
 
     m = wigley(100.0, 10.0, 6.25, 10.0, 20, 6, below_waterline=True)
     C = np.ascontiguousarray(m.centers)
     indptr, cols = _near_pairs(C, depth, width, offset)
     for i in range(len(C)):
         brute = [j for j in range(len(C))
-                 if _near_column(C[i, 0] - C[j, 0], C[i, 1] + C[j, 1] + 2.0 * offset - width, depth, width)]
+                 if wall_column_near(C[i, 0] - C[j, 0], C[i, 1] + C[j, 1] + 2.0 * offset - width, depth, width)]
         assert list(cols[indptr[i]:indptr[i + 1]]) == brute

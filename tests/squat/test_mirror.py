@@ -7,6 +7,9 @@ from solvers.squat.mirror import DenseOwnBlock, MirrorSymmetricOwnBlock
 
 
 def _symmetric_system(n_pairs=6, n_self=3, seed=0):
+    """Whole matrices with the mirror property M[m(i), j] = M[i, m(j)],
+    built independently of the block (M = (A + P A P) / 2 + n I, P the
+    mirror permutation), and their port and self-mirror rows."""
     rng = np.random.default_rng(seed)
     n = 2 * n_pairs + n_self
     perm = rng.permutation(n)  # panels in no particular order
@@ -14,24 +17,22 @@ def _symmetric_system(n_pairs=6, n_self=3, seed=0):
     port, star, selfm = perm[:n_pairs], perm[n_pairs:2 * n_pairs], perm[2 * n_pairs:]
     mirror[port], mirror[star], mirror[selfm] = star, port, selfm
     rows = np.sort(np.concatenate([port, selfm]))
-    halves = []
+    whole = []
     for _ in range(2):
-        h = rng.standard_normal((len(rows), n)) + 0.0
-        h[np.arange(len(rows)), rows] += n  # well conditioned, like D_ii = -2 pi / 4 pi with small off-diagonals
-        z = mirror[rows] == rows
-        h[z] = 0.5 * (h[z] + h[z][:, mirror])  # a self-mirror row sees j and m(j) alike
-        halves.append(h)
-    return rows, mirror, halves[0], halves[1]
+        a = rng.standard_normal((n, n))
+        whole.append(0.5 * (a + a[mirror][:, mirror]) + n * np.eye(n))  # well conditioned, like D_ii = -2 pi / 4 pi
+    return rows, mirror, whole[0], whole[1]
 
 
 @pytest.mark.parametrize("n_self", [0, 3])
 def test_split_solve_equals_the_dense_solve(n_self):
-    rows, mirror, S_h, D_h = _symmetric_system(n_self=n_self)
-    block = MirrorSymmetricOwnBlock(rows, mirror, S_h, D_h)
-    S, D = block.full()
-    # the full matrices have the mirror property the split relies on
-    assert np.allclose(S[mirror][:, :], S[:, mirror])
-    assert np.allclose(D[mirror], D[:, mirror])
+    rows, mirror, S, D = _symmetric_system(n_self=n_self)
+    assert np.array_equal(S[mirror], S[:, mirror]) and np.array_equal(D[mirror], D[:, mirror])
+    block = MirrorSymmetricOwnBlock(rows, mirror, S[rows].copy(), D[rows].copy())
+    # the whole matrices come back from the port rows alone
+    S_full, D_full = block.full()
+    assert np.array_equal(S_full, S) and np.array_equal(D_full, D)
+    assert block.full()[0] is S_full  # built once
     rng = np.random.default_rng(1)
     v = rng.standard_normal(len(mirror))
     vv = rng.standard_normal((len(mirror), 3))
@@ -44,7 +45,7 @@ def test_split_solve_equals_the_dense_solve(n_self):
 
 
 def test_rows_with_both_panels_of_a_pair_are_refused():
-    rows, mirror, S_h, D_h = _symmetric_system()
+    rows, mirror, _, _ = _symmetric_system()
     pair = rows[mirror[rows] != rows][0]
     bad = np.sort(np.concatenate([rows, [mirror[pair]]]))
     assert MirrorSymmetricOwnBlock.applies(rows, mirror)

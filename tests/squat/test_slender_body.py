@@ -183,6 +183,11 @@ def test_closed_transom_keeps_volume_and_adds_suction():
     S = np.where(x < -40, S[np.searchsorted(x, -40)], S)  # a transom at the aft end
     Bm = np.where(x < -40, 10 * (1 - 0.8**2), 10 * (1 - u**2))
     c = SectionalCurves(x, S, Bm, 100.0)
+    # the hull's own stations are kept; the closure only adds its wedge behind the transom
+    closed = c.closed_transom(1.0)
+    assert np.array_equal(closed.x_m[1:], c.x_m) and np.array_equal(closed.area_m2[1:], c.area_m2)
+    assert closed.x_m[0] == -51.0 and closed.area_m2[0] == 0.0 and closed.beam_m[0] == 0.0
+    assert closed.volume_m3 - c.volume_m3 == pytest.approx(0.5 * c.area_m2[0] * 1.0, rel=1e-12)
     o = slender_body_forces(c, 10.0)
     cl = slender_body_forces(c, 10.0, transom="closed", transom_closure_m=1.0)
     assert cl.F3_N < o.F3_N  # the closing sink's suction near the stern
