@@ -49,8 +49,10 @@ import numpy as np
 
 from ..constants import G_M_S2, RHO_SEA_WATER_KG_M3
 from ..errors import InputError, LimitError, require_positive_finite
+from . import stepper
 from .froude_krylov import FroudeKrylov, WaveField
 from .rigid_body import MassProperties, rotation_matrix
+from .stepper import CAPSIZE_ROLL_RAD
 from .water_on_deck import DeckModel
 
 MAX_STEPS = 2_000_000  # a worker never runs an unbounded loop
@@ -63,7 +65,6 @@ A binary fraction, so step times t = n dt are exact."""
 RK4_MAX_LAMBDA_DT = 2.5
 """Largest |lambda| dt accepted for the radiation states (RK4 is stable on the
 negative real axis up to 2.785 and on the imaginary axis up to 2.828)."""
-CAPSIZE_ROLL_RAD = math.pi / 2
 STABILITY_FAILURE_ROLL_RAD = math.radians(40.0)
 
 
@@ -387,8 +388,6 @@ def _simulate_compiled(model, dyn, waves, dc, y, n_steps, dt, dur, output_every,
                        progress_every, outputs) -> SimulationResult:
     """The loop of :func:`simulate` in :func:`solvers.seakeeping.stepper.run_steps`, in chunks
     of ``progress_every`` steps when there is a progress callback (one call otherwise)."""
-    from . import stepper
-
     t_out, mot, zeta, vol, rel, wvol = outputs
     sea = stepper.sea_arrays(waves, dc, dyn.ramp_s)
     ship = stepper.ship_arrays(model, dyn.mass_fixed, float(dyn.weight[2]))

@@ -50,6 +50,7 @@ from .froude_krylov import _elevation_expansion, _elevation_from_row, _fk_kernel
 from .water_on_deck import _deck_rate_and_loads, _place
 
 STATUS_RUNNING, STATUS_CAPSIZED, STATUS_DIVERGED = 0, 1, 2
+CAPSIZE_ROLL_RAD = math.pi / 2  # |roll| beyond which the run is a capsize (simulation re-exports it)
 
 
 class SeaArrays(NamedTuple):
@@ -143,8 +144,6 @@ def sea_arrays(waves, dc, ramp_s: float) -> SeaArrays:
 
 
 def ship_arrays(model, mass_fixed, weight_z: float) -> ShipArrays:
-    from .simulation import CAPSIZE_ROLL_RAD
-
     c = np.ascontiguousarray
     rad = model.radiation
     if rad is not None and rad.n_states:
