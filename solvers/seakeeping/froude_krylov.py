@@ -227,12 +227,9 @@ def wave_elevation(x, y, t, amp, kx, ky, omega_e, phase):
 EXPANSION_TOLERANCE = 1e-15
 """Relative truncation bound of the local expansion (per component, of a_i e^{k_i z_c})."""
 EXPANSION_KH = 7.0
-"""Grid spacing of the centres times the largest wavenumber (sets the number of terms).
-7: 39 terms on a grid of spacing 7 / k_max; the coefficients (centres x terms x
-components) dominate, and the centres go as 1 / h^2 while the terms grow slowly with
-h, so 7 was the fastest of 5-8 on fishing-24 (1000 s, Hs 3 m, Tz 6 s, 150 deg: 197x,
-213x, 221x, 199x real time for 5, 6, 7, 8; results equal to 1e-12), 12 % faster than
-the former 5 (33 terms)."""
+"""Grid spacing of the centres times the largest wavenumber (sets the number of terms;
+39 at 7). The fastest of 5-8 on fishing-24, results equal to 1e-12: docs/performance.md,
+"Expansion grid 7 / k_max"."""
 EXPANSION_MAX_STEP_M = 3.0
 """Largest grid spacing (m), for seas of long waves only."""
 
