@@ -96,7 +96,7 @@ from numba import vectorize
 from ..constants import G_M_S2, RHO_SEA_WATER_KG_M3
 from ..errors import InputError, require_finite, require_positive_finite
 from .green import _ln_ratio, _ln_sinh2
-from .squat import MAX_DEPTH_FROUDE, sinkage_trim
+from .squat import checked_depth_froude, sinkage_trim
 
 MAX_STATIONS = 5000  # stations of a sectional-area curve (work ~ stations^2)
 GAUSS_POINTS = 4  # Gauss-Legendre points per station interval for the smooth parts
@@ -293,10 +293,7 @@ def _check_flow(depth_m, width_m, offset_m, speed_m_s, curves, g):
     W = require_positive_finite("width_m", width_m, allow_inf=True)
     y0 = require_finite("offset_m", offset_m)
     U = require_positive_finite("speed_m_s", speed_m_s)
-    fr = U / math.sqrt(g * h)
-    if fr >= MAX_DEPTH_FROUDE:
-        raise InputError("speed_m_s", f"depth Froude number {fr:.3f} >= {MAX_DEPTH_FROUDE}: "
-                                      "linear shallow-water theory not valid towards the critical speed")
+    fr = checked_depth_froude(U, h, g, "speed_m_s", "linear shallow-water theory")
     if math.isfinite(W):
         half_b = 0.5 * float(np.max(curves.beam_m))
         if abs(y0) + half_b >= 0.5 * W:
@@ -391,9 +388,8 @@ def one_dimensional_canal_force_n(curves: SectionalCurves, depth_m: float, width
     h = require_positive_finite("depth_m", depth_m)
     W = require_positive_finite("width_m", width_m)
     U = require_positive_finite("speed_m_s", speed_m_s)
+    checked_depth_froude(U, h, g_m_s2, "speed_m_s", "linear shallow-water theory")
     b2 = 1.0 - U * U / (g_m_s2 * h)
-    if b2 <= 1.0 - MAX_DEPTH_FROUDE ** 2:
-        raise InputError("speed_m_s", f"depth Froude number >= {MAX_DEPTH_FROUDE}")
     xg, wg = _gauss(curves.x_m)
     sb = np.interp(xg, curves.x_m, curves.area_m2) * np.interp(xg, curves.x_m, curves.beam_m)
     return float(-rho_kg_m3 * U * U / (W * h * b2) * np.sum(wg * sb))

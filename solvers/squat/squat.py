@@ -42,15 +42,23 @@ def depth_froude(speed_m_s: float, depth_m: float, g: float = G_M_S2) -> float:
     return 0.0 if not math.isfinite(depth_m) else speed_m_s / math.sqrt(g * depth_m)
 
 
-def shallow_water_factor(speed_m_s: float, depth_m: float, g: float = G_M_S2, field: str = "speed_m_s") -> float:
-    """Tuck's 1/sqrt(1 - F_nh^2); InputError at F_nh >= MAX_DEPTH_FROUDE."""
+def checked_depth_froude(speed_m_s: float, depth_m: float, g: float = G_M_S2, field: str = "speed_m_s",
+                         theory: str = "linear double-body squat") -> float:
+    """F_nh = U/sqrt(g h); InputError naming ``field`` at F_nh >= MAX_DEPTH_FROUDE, where ``theory``
+    (the model the caller runs) breaks down towards the critical speed."""
     fnh = depth_froude(speed_m_s, depth_m, g)
     if fnh >= MAX_DEPTH_FROUDE:
         raise InputError(
             field,
             f"depth Froude number {fnh:.3f} >= {MAX_DEPTH_FROUDE} (U = {speed_m_s:g} m/s, h = {depth_m:g} m): "
-            "linear double-body squat is not valid towards the critical speed",
+            f"{theory} is not valid towards the critical speed",
         )
+    return fnh
+
+
+def shallow_water_factor(speed_m_s: float, depth_m: float, g: float = G_M_S2, field: str = "speed_m_s") -> float:
+    """Tuck's 1/sqrt(1 - F_nh^2); InputError at F_nh >= MAX_DEPTH_FROUDE."""
+    fnh = checked_depth_froude(speed_m_s, depth_m, g, field)
     return 1.0 / math.sqrt(1.0 - fnh * fnh)
 
 
