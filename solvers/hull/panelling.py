@@ -49,14 +49,9 @@ MAX_PANELS: int = 20_000
 CORNER_ANGLE_RAD: float = math.radians(35.0)
 
 #: Largest closure defect of a wetted mesh (:func:`wetted_closure`, m^2 per
-#: m^2 of wetted area). A surface closed by the flat waterplane lid z = 0
-#: has none; panel_wetted_hull gives at most 1.8e-5 on the catalogue hulls
-#: and the FHR container model at the design condition (coarse to fine) and
-#: 2.8e-5 off it (600 panels, trim up to 0.01 rad, 0.8..1.1 T), over ten
-#: times below. Panellings with a fold or a gap gave 1e-3..6e-3: the FHR
-#: model's bulb-stem junction before chains were joined end to start
-#: (1.3e-3..1.5e-3), trimmed hulls before the stations were square to the
-#: keel and could move onto the ends of the waterline (up to 6e-3).
+#: m^2 of wetted area): ten times what panel_wetted_hull gives on the
+#: catalogue hulls, well below a panelling with a fold or a gap (1e-3 and
+#: more); the measurements are in docs/hulls.md.
 CLOSURE_TOL: float = 3e-4
 
 
@@ -432,10 +427,8 @@ def _structured(body: Mesh, size: float | None, count: int | None, what: str,
 #: A station is moved onto an end of the waterline's centreline only where
 #: the stations as laid out would leave a gap there above this share of the
 #: wetted area (a tenth of :data:`CLOSURE_TOL`): below it the mesh closes
-#: well inside the rule, and a moved station costs the regular mesh
-#: convergence (on the seed ship at design, where the gap is 7.8e-6, moving
-#: one took the sinkage's observed order from 2.3 to 2.1 and the side
-#: force's from 1.3 to 0.7).
+#: well inside the rule, and a moved station costs mesh convergence
+#: (docs/hulls.md).
 WATERLINE_GAP_TOL: float = 0.1 * CLOSURE_TOL
 
 
