@@ -9,10 +9,7 @@ Sloshing (water moving relative to the deck) is neglected, as in the paper.
 
 The rate dh/dt in Buchner's pressure comes from the volume balance
 dl/dt = (dV/dt + sum S_z w) / sum S_z over the wetted panels, also while
-the plane is clipped. (Pinning l to the lowest bulwark-top point instead
-makes dh/dt jump when the deck fills; that jump amplified round-off so much
-that the engine's two loops, 1e-13 apart per evaluation, parted within 20 s
-of a test run, and it left the step study unconverged.)
+the plane is clipped (why not pinned to the bulwark top: docs/performance.md).
 
 Flow (positive into the deck), per bulwark segment of length b and per
 freeing port, driven by the outside wave level zeta at the opening and the
@@ -42,9 +39,7 @@ balanced by the unpanelled inner bulwark faces). The
 term rho a_v h is linear in the body's acceleration: the engine moves it to
 the left-hand side as the deck water's vertical inertia M_d = sum rho h S_z
 e e^T (e = (0, 0, 1, y, -x, 0) for a panel at (x, y) from G), added to the
-mass matrix, so it is implicit. (It used to be the previous step's
-acceleration, an explicit lag that made the whole integration first-order in
-dt: the error at 0.05 s was 100 times that without deck water.)
+mass matrix, so it is implicit (docs/seakeeping.md, docs/performance.md).
 
 A hull with no bulwark is the limit of zero bulwark height: the deck edge
 is the weir, so water drains over it.
