@@ -1,84 +1,17 @@
 """Double-body flow in a canal of arbitrary cross-section: bed and banks panelled.
 
 The canal (a :class:`~solvers.squat.canal.SectionCanal` polyline, or a
-rectangular canal turned into one) is uniform along x. Its bed, banks and
-two end caps are panelled and, with the hull, mirrored in the rigid
-still-water plane (the banks end on z = 0), so hull and canal bound one
-closed fluid box. The perturbation potential phi is the **Morino unknown
-on every panel**, hull (h) and canal (c) alike, with Green's identity
-collocated at the panel centroids:
-
-    sum_j D_ij phi_j = sum_j S_ij sigma_j    (i, j over hull and canal)
-
-with sigma = -V.n on the hull and 0 on the canal (the onset flow is
-tangential to bed and banks; on the caps the perturbation's normal flow is
-zero), S/D the source/doublet panel potentials (1/(4 pi) included, self
-doublet -1/2). The hull-hull block is :class:`DoubleBodySolver`'s own
-matrices (the image solver's, without bed and walls). A closed box leaves
-phi free up to a constant: fixed by a zero area-weighted mean over the
-canal, added to every equation (zero at the solution).
-
-*Why not canal sources.* Until this version the canal carried constant
-source panels with a zero-normal-flux condition (an indirect single
-layer). In a confined canal the perturbation tends to different constants
-far ahead of and behind the ship (the blockage step, about
-U Vol / (2 A) each side); a source sheet holds a constant interior
-potential only through its capacitance, a weak mode spread over the whole
-canal, so its discretisation error grew with the canal length and the
-sinkage force came out 13-21 % low (longer truncation: lower still). With
-phi itself unknown on the canal the step is just the canal panels' values,
-and the error no longer grows with length. For the same reason the canal
-blocks use the exact panel integrals out to CANAL_FAR_RATIO = 20 panel
-sizes (the hull's 5 sizes leave the point-dipole error, (size/2r)^2/3 per
-panel, to be summed over thousands of canal panels that must close the
-box; 10 sizes already suffice on the test cases).
-
-**Graded canal panelling** (:func:`canal_cells`). A constant-strength
-panel represents the hull's field on the bed only if it is not much larger
-than its distance to the hull: under a keel with gap g the field varies
-over about g. The canal surface is panelled by a quadtree on the unrolled
-(x, girth) plane of each polyline segment: base panels of
-``panel_size_m`` (default min(depth/2, width/8, Lpp/8)) over the ship,
-growing along x by GROWTH = 1.25 per panel up to MAX_ASPECT = 4 x that
-away from it, and every panel split (along x, along the girth, or both)
-until its side is at most ``distance_ratio`` x its centre's distance to
-the hull (nearest of the hull's vertices, edge mid-points, centroids and
-Gauss points), but not below MIN_PANEL_FRACTION x the base size. Panels do
-not share vertices (constant panels need no continuity), so the
-refinement stays local: under the keel the panel size follows the gap,
-and the count grows by about (hull plan area) / (ratio g)^2 only where the
-hull is near. Measured (docs/validation/panelled_canal.md): the Morino
-formulation is what closed the 13-21 % sinkage gap; the grading mainly
-helps the side force and yaw moment at a given panel count (confined case,
-0.6 m base panels: yaw moment -4.9 % uniform, +0.8 % graded).
-
-**Truncation.** The canal is panelled from ``-x_trunc`` to ``+x_trunc``
-about midship. Default: the hull's ends plus one section width (or depth,
-whichever is larger) each side. The canal is **closed by end caps** at
-+-x_trunc carrying the same zero-normal-perturbation condition: far from
-the ship the perturbation potential tends to constants (the return flow is
-local), so the caps are the right far condition; by images a closed cap
-acts like a mirrored ship at 2 x_trunc, whose influence decays like the
-slowest canal mode exp(-pi x / max(W, h)) of the mirrored section. The
-old default (1.5 Lpp, a 12 m spheroid in a 30 m wide canal) left that
-image at 3 W/2 from the hull and, with the source formulation, made the
-bank suction 5-6 % high (3 Lpp: 2 % low); one width beyond the hull's
-ends leaves about exp(-2 pi) of it (0.2 % in side force between 3 and
-4.5 Lpp on that case). An open-ended sheet would instead let the
-displaced flow escape round its ends and lose most of the blockage.
-
-**Bounds.** The canal panel count is at most ``max_canal_panels``
-(default :data:`MAX_CANAL_PANELS` = 3000), and hull + canal panels at most
-:data:`~solvers.squat.double_body.MAX_PANELS`. What is left automatic
-(``panel_size_m=None``, ``distance_ratio=None``: ratio from 1) is
-coarsened by COARSEN = 1.2 per step (ratio up to MAX_DISTANCE_RATIO = 4,
-base size up to max(depth, width/4)) until the panelling fits; if it
-cannot, or an explicit ``panel_size_m`` and ``distance_ratio`` exceed the
-bound, :class:`~solvers.errors.LimitError` (an InputError on ``canal``) is
-raised before any matrix is built. The panelling follows the offset, so
-the canal blocks are assembled per offset: M^2 + 2 N M panel integrals
-(two images each) and a dense (N + M)^2 solve (about 2 s for N = 588,
-M = 3000 on one core).
+rectangular canal turned into one) is uniform along x; its bed, banks and
+two end caps are panelled and, with the hull, mirrored in the still-water
+plane z = 0, closing one fluid box. The perturbation potential is the
+Morino unknown on every panel, hull and canal alike (sigma = -V.n on the
+hull, 0 on the canal), its free constant fixed by a zero area-weighted mean
+over the canal. The canal panelling is a quadtree graded by the distance to
+the hull (:func:`canal_cells`), truncated one section width beyond the
+hull's ends; at most ``max_canal_panels`` (:data:`MAX_CANAL_PANELS`) canal
+panels, else :class:`~solvers.errors.LimitError` on ``canal`` before any
+matrix is built. Method, the choices and their measurements:
+docs/derivations/panelled-canal.md; validation: docs/validation/panelled_canal.md.
 """
 from __future__ import annotations
 
