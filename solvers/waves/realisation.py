@@ -60,63 +60,12 @@ Stretching above the mean level (``stretching=``), z > 0 only unless noted:
 Points above the local surface get values anyway (the caller decides what is
 wetted); points below the sea bed (z < -h) are rejected.
 
-Number of components and non-repetition
----------------------------------------
-The band [omega_min, omega_max] is split into N equal bands of width
-d omega; each component gets a random frequency *inside* its band (uniform),
-the band's energy (Gauss-Legendre integral of S over the band), a random
-phase, and (when spread) a random direction. The energy of the discarded
-tails (default fractions 1e-6 below, 3e-4 above) is redistributed
-proportionally so sum a^2/2 = m0 exactly. With the omega^-5 tail the cut at
-3e-4 lowers m2 by about 2 %, i.e. the record's Tz is about 1 % longer than
-the spectrum's (``realisation.tz_s`` gives the realised value).
-
-*Band-centred* frequencies (``frequency_sampling="band_centre"``, for
-comparison only) make a record that repeats (its envelope exactly, the
-carrier up to a common phase shift) after 2 pi / d omega, or 2 pi / d omega_e
-in a moving frame (d omega_e = d omega |1 - U cos b / c_g|): for it N
-defaults to, and must be at least, the smallest N with that period >= the
-duration (:func:`band_resolved_components`; 2881 components for 1000 s at
-150 deg and 6 kn).
-
-*Random frequencies in the bands* (the default): the phases of the
-components at any lag are independent, so the record does not repeat for
-any N (``repetition_period_s`` is inf) and N is a matter of how well the
-line spectrum represents the continuous one. The default is
-:data:`DEFAULT_COMPONENTS` = 200, any N from :data:`MIN_COMPONENTS` = 16
-to :data:`MAX_COMPONENTS` is accepted. Why 200:
-
-* it is common practice: 100 to 200 components per long-crested sea
-  (e.g. DeepLines: "at least 100 (defaults to 200) to ensure accurate
-  modeling of the wave energy distribution"; the SIMO theory manual notes
-  that equal spacing repeats after 2 pi / d omega, which the random
-  frequencies avoid);
-* the narrowest response the engine resolves is roll at resonance. For
-  fishing-24 (KG 2.24 m: roll period 5.7 s, 5 % of critical damping, the
-  engine's default) the half-power bandwidth 2 zeta omega_n = 0.11 rad/s in
-  encounter frequency holds 2.6 to 11 components of a 200-component sea at
-  every cell of the seed campaign (Table 1 sea states, 0-180 deg, 6 kn;
-  3.1 at Hs 5 m, Tz 7 s, 150 deg). Integrating a resonance peak by one random
-  frequency per band (stratified sampling) then has a relative scatter of
-  the linear roll variance of 5 % at 2.6 components per half-power band,
-  3 % at 4, against the 13.5 % sampling scatter of the roll variance of a
-  1000 s Gaussian record itself (1/sqrt(T zeta omega_n)); 300 components
-  would lower the 5 % to 3.5 %, 100 raise it to 14 %;
-* the engine's cost grows with N (the Froude-Krylov coefficients and the
-  diffraction sum): 200 rather than thousands is what makes campaigns of
-  63 cells x 10 realisations affordable.
-
-What fewer components than 2 pi / (d omega T) (c = 2 pi / (d omega T) < 1)
-cost: pairs of components further apart than the record's resolution
-average out over the record, so with deterministic amplitudes the record's
-m0 varies much less from seed to seed than a Gaussian sea's: for ITTC
-Hs 5 m, Tz 7 s over 1000 s (c = 0.26 at 200 components) the variance ratio
-is 0.05-0.08 (std 0.2-0.3 of the Gaussian one; exact for any N by
-:meth:`WaveRealisation.m0_estimate_std_m2`, see :mod:`solvers.waves.sampling`),
-and with Rayleigh amplitudes 3.9 (more). Statistics taken within one
-record against that record's own m0 (Ochi's extremes) are not affected. Studies of the record-to-record scatter of the elevation itself
-should ask for :func:`band_resolved_components` components (760 for
-1000 s of that sea at a fixed point, c ~ 1).
+Components: the band [omega_min, omega_max] is split into N equal bands, each
+component at a random frequency inside its band (``"band_centre"`` for comparison
+only: that record repeats), with the band's energy, a random phase and (spread) a
+random direction; the discarded tails' energy is redistributed so sum a^2/2 = m0.
+N defaults to :data:`DEFAULT_COMPONENTS` (200). Why 200, repetition and what
+fewer components cost: docs/derivations/wave-components.md.
 """
 from __future__ import annotations
 
