@@ -51,8 +51,7 @@ KNOT_M_S = 1852.0 / 3600.0
 MAX_SIMULATED_S = 720_000.0
 """Budget of one campaign: total simulated time (cells x realisations x
 duration) [s]. The paper's 63 cells x 10 realisations x 1000 s = 630 000 s
-fit with 14 % to spare; at the engine's ~60-75x real time on one core
-(200 wave components, docs/performance.md) that is about 2.5-3 core-hours."""
+fit with 14 % to spare (the engine's speed, so the wall time: docs/performance.md)."""
 MAX_CELLS = 2000
 MAX_REALISATIONS_PER_CELL = 1000
 MAX_HS_RANGE_VALUES = 100
