@@ -19,59 +19,13 @@ References
 The formulas below are derived here from those statements of the theory
 (the papers' own equation numbers were not available to check).
 
-Theory (what the code evaluates)
---------------------------------
-Depth h, ship speed U, depth Froude number F = U/sqrt(g h), beta =
-sqrt(1 - F^2). Outside a region of the size of the beam the perturbation
-potential phi(x, y) is depth-uniform and satisfies beta^2 phi_xx + phi_yy = 0;
-continuity across the ship's track makes the ship a line of 2-D sources of
-strength (jump of phi_y) U S'(x)/h, S(x) the immersed sectional area. With
-X = x / beta it is Laplace's equation; a unit source at (X', y') in the strip
-|y_c| < W/2 (walls at y_c = +-W/2 of the canal centre line, Neumann) has the
-potential (1/2 pi) G with, summing all wall images in closed form
-(``sum_m ln|w - 2iWm| = ln|sinh(pi w/2W)|``, the same sum as the log mode
-of :mod:`solvers.squat.green`),
-
-    G = ln|sinh(k (dX + i (y_c - y_c')))| + ln|sinh(k (dX + i (y_c + y_c' - W)))|,   k = pi/(2W),
-
-(the direct and the mirrored families; open water: G = ln|dX + i dy|).
-The linearised pressure p = -rho U phi_x on the ship's centre line is, for a
-piecewise-linear S(x) whose slope is s_j on [xi_j, xi_{j+1}] and jumps by
-ds_i at node xi_i (ends included, so sum ds_i = 0 and constants in G drop),
-
-    p(x) = -(rho U^2 / (2 pi h beta)) sum_i ds_i G((x - xi_i)/beta, y0; y0),
-
-in open water Tuck's p = -(rho U^2/(2 pi h beta)) PV int S'(xi)/(x - xi) dxi.
-This p is the same whichever way the ship runs (linear theory).
-Pressure is uniform over each section to leading order, so with B(x) the
-waterline breadth
-
-    F3 = int B p dx           (N, up: F3 < 0 is suction down)
-    F5 = int x B p dx         (N m, bow up as Table 2 / solvers.squat.squat)
-    F2 = -int S dp_w/dy dx    (N, to port; p_w the walls' part of p)
-
-F2 is the Froude-Krylov (Lagally) force of the wall images' pressure
-gradient on the displaced volume (Beck, Newman & Tuck 1975); the ship's own
-cross-flow (added-mass) terms are x-derivatives that integrate to zero for a
-body with closed ends (with an open transom their end value there is
-neglected, a further approximation). The own-family log singularity is integrated exactly (S and B
-piecewise linear between stations); the smooth rest by Gauss-Legendre.
-Sinkage and trim then follow from :func:`solvers.squat.squat.sinkage_trim`
-with the curves' own waterplane (A_w = int B, S_f = int x B, I_f = int x^2 B).
-
-Open water gives s = C_s (V/L^2) F^2/sqrt(1 - F^2) with C_s a property of the
-hull alone; for parabolic S and B (Wigley-like) C_s = 9/(2 pi) = 1.432.
-In a canal the walls add the images; W -> inf tends to open water and
-W << L to the one-dimensional return flow p = -rho U^2 S(x)/(W h beta^2).
-
-Transom. A transom of area S_tr and breadth B_tr ends the sectional-area
-curve abruptly. ``transom="open"`` (default) lets the flow leave the
-transom (the body is continued by its wake: no closing sink; the usual
-slender-body treatment, e.g. Gourlay's). ``transom="closed"`` closes the
-body linearly over ``transom_closure_m`` behind the transom, as a double
-body does around its transom edge; the pressure there is log-singular as
-the closure length goes to 0 (a 3-D corner flow, outside slender-body
-theory), so the closed variant is a sensitivity estimate only.
+Theory: depth h, speed U, F = U/sqrt(g h), beta = sqrt(1 - F^2); the ship is a
+line of 2-D sources of strength U S'(x)/h in the stretched plane X = x/beta, the
+canal walls are summed as images in closed form, and the pressure on the centre
+line gives F3 = int B p dx (N, up), F5 = int x B p dx (N m, bow up) and the side
+force F2 (N, to port) of the wall images. ``transom="open"`` (default) lets the
+flow leave the transom, ``"closed"`` closes the body over ``transom_closure_m``
+(a sensitivity estimate). The derivation: docs/derivations/slender-body.md.
 
 Validity: slender (B, T << L), shallow (h of the order of B, << L), linear
 (small blockage S/(W h), keel clearance not small compared with T so that
