@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..validate import known_keys, number_at
 from .geometry import Bulwark, FreeingPort
 from .mesh import Mesh
 
@@ -165,34 +166,6 @@ class Arrangement:
         }
 
 
-# ---------------------------------------------------------------------------- parsing helpers
-
-
-def _num(d: dict, key: str, prefix: str, default=None, lo=None, hi=None, lo_open=False):
-    f = f"{prefix}.{key}"
-    if key not in d or d[key] is None:
-        if default is None:
-            raise InputError(f, "is required")
-        return float(default)
-    v = d[key]
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
-        raise InputError(f, f"must be a finite number, got {v!r}")
-    v = float(v)
-    if lo is not None and (v < lo or (lo_open and v == lo)):
-        raise InputError(f, f"must be {'>' if lo_open else '>='} {lo:g}, got {v:g}")
-    if hi is not None and v > hi:
-        raise InputError(f, f"must be <= {hi:g}, got {v:g}")
-    return v
-
-
-def _keys(d, allowed: set, prefix: str):
-    if not isinstance(d, dict):
-        raise InputError(prefix, "must be an object")
-    unknown = sorted(set(d) - allowed)
-    if unknown:
-        raise InputError(f"{prefix}.{unknown[0]}", f"unknown key; allowed: {', '.join(sorted(allowed))}")
-
-
 def deck_edge_from_mesh(mesh: Mesh, draft_m: float, n_stations: int = 60) -> np.ndarray:
     """Port deck edge (x, y, z) aft to fore of a closed hull mesh: per station
     the outermost vertex of the panels that face up above the waterline (the
@@ -295,7 +268,7 @@ def parse_arrangement(raw, hull, draft_m: float, lpp_m: float) -> Arrangement:
     :class:`InputError` naming the field."""
     from .parametric.fishing import layout_ports, explicit_ports, required_freeing_port_area_m2
 
-    _keys(raw, TOP_KEYS, FIELD)
+    known_keys(FIELD, raw, TOP_KEYS)
     edge = hull.deck_edge_m if hull.deck_edge_m is not None else deck_edge_from_mesh(hull.mesh, draft_m)
     edge = np.asarray(edge, float)
     x_min, x_max = float(edge[0, 0]), float(edge[-1, 0])
@@ -316,14 +289,14 @@ def parse_arrangement(raw, hull, draft_m: float, lpp_m: float) -> Arrangement:
     if raw.get("forecastle") is not None:
         p = f"{FIELD}.forecastle"
         d = raw["forecastle"]
-        _keys(d, FORECASTLE_KEYS, p)
+        known_keys(p, d, FORECASTLE_KEYS)
         if hull.meta.get("params", {}).get("forecastle_length_m", 0.0):
             raise InputError(p, "the hull already has a forecastle (hull.forecastle_length_m): give one or the other")
-        xa = _num(d, "x_aft_m", p)
+        xa = number_at(d, "x_aft_m", p)
         x_in_deck(f"{p}.x_aft_m", xa)
         if x_max - xa < 0.02 * lpp_m:
             raise InputError(f"{p}.x_aft_m", "leaves less than 2 % of Lpp to the stem: no forecastle")
-        h = _num(d, "height_m", p, lo=0.0, hi=6.0, lo_open=True)
+        h = number_at(d, "height_m", p, lo=0.0, hi=6.0, lo_open=True)
         aft = d.get("aft_end", "closed")
         if aft not in ("closed", "open"):
             raise InputError(f"{p}.aft_end", f"must be 'closed' or 'open', got {aft!r}")
@@ -336,16 +309,16 @@ def parse_arrangement(raw, hull, draft_m: float, lpp_m: float) -> Arrangement:
         raise InputError(f"{FIELD}.deckhouses", "must be a list")
     for i, d in enumerate(raw_h):
         p = f"{FIELD}.deckhouses[{i}]"
-        _keys(d, DECKHOUSE_KEYS, p)
-        xa = _num(d, "x_aft_m", p)
-        xf = _num(d, "x_fore_m", p)
+        known_keys(p, d, DECKHOUSE_KEYS)
+        xa = number_at(d, "x_aft_m", p)
+        xf = number_at(d, "x_fore_m", p)
         if xf <= xa:
             raise InputError(f"{p}.x_fore_m", "must be forward of x_aft_m")
         x_in_deck(f"{p}.x_aft_m", xa)
         x_in_deck(f"{p}.x_fore_m", xf)
-        yc = _num(d, "y_centre_m", p, default=0.0)
-        b = _num(d, "breadth_m", p, lo=0.0, lo_open=True)
-        h = _num(d, "height_m", p, lo=0.0, hi=6.0, lo_open=True)
+        yc = number_at(d, "y_centre_m", p, default=0.0)
+        b = number_at(d, "breadth_m", p, lo=0.0, lo_open=True)
+        h = number_at(d, "height_m", p, lo=0.0, hi=6.0, lo_open=True)
         on = d.get("on", "deck")
         if on not in ("deck", "forecastle"):
             raise InputError(f"{p}.on", f"must be 'deck' or 'forecastle', got {on!r}")
@@ -380,9 +353,9 @@ def parse_arrangement(raw, hull, draft_m: float, lpp_m: float) -> Arrangement:
         raise InputError(f"{FIELD}.wells", "must be a list")
     for i, d in enumerate(raw_w):
         p = f"{FIELD}.wells[{i}]"
-        _keys(d, WELL_KEYS, p)
-        xa = _num(d, "x_aft_m", p)
-        xf = _num(d, "x_fore_m", p)
+        known_keys(p, d, WELL_KEYS)
+        xa = number_at(d, "x_aft_m", p)
+        xf = number_at(d, "x_fore_m", p)
         x_in_deck(f"{p}.x_aft_m", xa)
         x_in_deck(f"{p}.x_fore_m", xf)
         if xf - xa < 0.02 * lpp_m:
@@ -396,7 +369,7 @@ def parse_arrangement(raw, hull, draft_m: float, lpp_m: float) -> Arrangement:
             if fc.weathertight:
                 raise InputError(f"{p}.x_fore_m", f"runs under the closed forecastle (from {fc.x_aft_m:g} m)")
             closed = ((max(xa, fc.x_aft_m), xf),)
-        bh = _num(d, "bulwark_height_m", p, default=1.0, lo=0.0, hi=3.0)
+        bh = number_at(d, "bulwark_height_m", p, default=1.0, lo=0.0, hi=3.0)
         sel = (edge[:, 0] >= xa - 1e-9) & (edge[:, 0] <= xf + 1e-9)
         xs = np.unique(np.concatenate([edge[sel, 0], [xa, xf]]))
         top = np.column_stack([xs, np.interp(xs, edge[:, 0], edge[:, 1]), np.interp(xs, edge[:, 0], edge[:, 2]) + bh])

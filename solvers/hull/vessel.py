@@ -24,6 +24,7 @@ import numpy as np
 
 from ..jsonfile import read_json_object
 from ..errors import InputError, require_positive_finite
+from ..validate import known_keys
 from .checks import MeshReport
 from .formats import UNITS_TO_M, read_mesh
 from .geometry import HullGeometry
@@ -210,9 +211,7 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
     :class:`MissingHullData` saying which file to put where.
     """
     d, base_dir = _read_definition(source)
-    unknown = set(d) - TOP_KEYS
-    if unknown:
-        raise InputError(sorted(unknown)[0], f"unknown key; allowed: {', '.join(sorted(TOP_KEYS))}")
+    known_keys("", d, TOP_KEYS, root="vessel")
     name = d.get("name")
     if not isinstance(name, str) or not name.strip():
         raise InputError("name", "is required (a non-empty string)")
@@ -256,9 +255,7 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
         beam = beam or hull.beam_m
         depth = depth or hull.depth_m
     elif "mesh" in hull_def:
-        unknown = set(hull_def) - MESH_KEYS
-        if unknown:
-            raise InputError("hull." + sorted(unknown)[0], f"unknown key; allowed: {', '.join(sorted(MESH_KEYS))}")
+        known_keys("hull", hull_def, MESH_KEYS)
         mesh_rel = hull_def["mesh"]
         if not isinstance(mesh_rel, str) or not mesh_rel:
             raise InputError("hull.mesh", "must be a file path")

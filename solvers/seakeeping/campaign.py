@@ -44,6 +44,7 @@ import numpy as np
 from ..jsonfile import read_json_object
 from ..errors import InputError, LimitError
 from ..stats.extremes import HOURS_3_S
+from ..validate import known_keys, non_empty_list, number
 from .simulation import DEFAULT_DT_S
 
 KNOT_M_S = 1852.0 / 3600.0
@@ -166,59 +167,27 @@ class Campaign:
 
 # ---------------------------------------------------------------- validation
 
-def _num(field_name: str, value, *, lo=None, hi=None, lo_open=False, integer=False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InputError(field_name, f"must be a number, got {value!r}")
-    x = float(value)
-    if not math.isfinite(x):
-        raise InputError(field_name, "must be finite")
-    if integer and x != int(x):
-        raise InputError(field_name, f"must be an integer, got {value!r}")
-    if lo is not None and (x <= lo if lo_open else x < lo):
-        raise InputError(field_name, f"must be {'>' if lo_open else '>='} {lo:g}, got {x:g}")
-    if hi is not None and x > hi:
-        raise InputError(field_name, f"must be <= {hi:g}, got {x:g}")
-    return int(x) if integer else x
-
-
-def _list(field_name: str, value, max_len: int) -> list:
-    if not isinstance(value, list) or not value:
-        raise InputError(field_name, "must be a non-empty list")
-    if len(value) > max_len:
-        raise InputError(field_name, f"at most {max_len} entries")
-    return value
-
-
-def _check_keys(field_name: str, d, allowed: set) -> None:
-    if not isinstance(d, dict):
-        raise InputError(field_name or "campaign", "must be a JSON object")
-    unknown = sorted(set(d) - allowed)
-    if unknown:
-        where = f"{field_name}.{unknown[0]}" if field_name else unknown[0]
-        raise InputError(where, f"unknown key; allowed: {', '.join(sorted(allowed))}")
-
-
 def _sea_states(prefix: str, raw, duration_s: float) -> list[dict]:
     from .run import check_sea_state
 
     out = []
-    for i, s in enumerate(_list(prefix, raw, 500)):
+    for i, s in enumerate(non_empty_list(prefix, raw, 500)):
         f = f"{prefix}[{i}]"
-        _check_keys(f, s, {"hs_m", "tz_s", "hs_m_range"})
+        known_keys(f, s, {"hs_m", "tz_s", "hs_m_range"})
         if "tz_s" not in s:
             raise InputError(f"{f}.tz_s", "is required")
-        tz = _num(f"{f}.tz_s", s["tz_s"], lo=0.0, lo_open=True)
+        tz = number(f"{f}.tz_s", s["tz_s"], lo=0.0, lo_open=True)
         if ("hs_m" in s) == ("hs_m_range" in s):
             raise InputError(f"{f}.hs_m", "give either hs_m or hs_m_range [lo, hi, step]")
         if "hs_m" in s:
-            hs_values = [_num(f"{f}.hs_m", s["hs_m"], lo=0.0, lo_open=True)]
+            hs_values = [number(f"{f}.hs_m", s["hs_m"], lo=0.0, lo_open=True)]
         else:
             r = s["hs_m_range"]
             if not isinstance(r, list) or len(r) != 3:
                 raise InputError(f"{f}.hs_m_range", "must be [lo_m, hi_m, step_m]")
-            lo = _num(f"{f}.hs_m_range[0]", r[0], lo=0.0, lo_open=True)
-            hi = _num(f"{f}.hs_m_range[1]", r[1], lo=lo)
-            step = _num(f"{f}.hs_m_range[2]", r[2], lo=0.0, lo_open=True)
+            lo = number(f"{f}.hs_m_range[0]", r[0], lo=0.0, lo_open=True)
+            hi = number(f"{f}.hs_m_range[1]", r[1], lo=lo)
+            step = number(f"{f}.hs_m_range[2]", r[2], lo=0.0, lo_open=True)
             k = (hi - lo) / step
             if k + 1 > MAX_HS_RANGE_VALUES:
                 raise InputError(f"{f}.hs_m_range", f"at most {MAX_HS_RANGE_VALUES} values")
@@ -273,7 +242,7 @@ def load_campaign(source: dict | str | Path) -> Campaign:
     campaign beyond the budget raises :class:`LimitError` with the figure.
     """
     d = read_definition(source)
-    _check_keys("", d, TOP_KEYS)
+    known_keys("", d, TOP_KEYS, root="campaign")
     name = d.get("name", "campaign")
     if not isinstance(name, str) or not name.strip() or len(name) > MAX_NAME_CHARS:
         raise InputError("name", f"must be a non-empty string of at most {MAX_NAME_CHARS} characters")
@@ -287,18 +256,18 @@ def load_campaign(source: dict | str | Path) -> Campaign:
     from .model import check_documented_range, check_floats_upright
 
     check_documented_range(v)
-    speed_kn = _num("speed_kn", d["speed_kn"], lo=0.0, hi=40.0)
+    speed_kn = number("speed_kn", d["speed_kn"], lo=0.0, hi=40.0)
     from .run import MAX_DURATION_S
 
-    duration_s = _num("duration_s", d["duration_s"], lo=0.0, lo_open=True, hi=MAX_DURATION_S)
+    duration_s = number("duration_s", d["duration_s"], lo=0.0, lo_open=True, hi=MAX_DURATION_S)
     seed = d["seed"]
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
         raise InputError("seed", f"must be an integer from 0 to {MAX_SEED} (64 bits)")
-    n_real = _num("realisations_per_cell", d["realisations_per_cell"], lo=1, hi=MAX_REALISATIONS_PER_CELL,
+    n_real = number("realisations_per_cell", d["realisations_per_cell"], lo=1, hi=MAX_REALISATIONS_PER_CELL,
                   integer=True)
 
-    headings = [_num(f"headings_deg[{i}]", h, lo=0.0, hi=360.0)
-                for i, h in enumerate(_list("headings_deg", d["headings_deg"], 72))]
+    headings = [number(f"headings_deg[{i}]", h, lo=0.0, hi=360.0)
+                for i, h in enumerate(non_empty_list("headings_deg", d["headings_deg"], 72))]
     if any(h >= 360.0 for h in headings):
         raise InputError("headings_deg", "must lie in [0, 360) deg")
     if len(set(headings)) != len(headings):
@@ -308,7 +277,7 @@ def load_campaign(source: dict | str | Path) -> Campaign:
         for key in ("loadings_kg_m", "sea_states"):
             if key in d:
                 raise InputError(key, "give either tables or loadings_kg_m and sea_states, not both")
-        raw_tables = _list("tables", d["tables"], 50)
+        raw_tables = non_empty_list("tables", d["tables"], 50)
     else:
         for key in ("loadings_kg_m", "sea_states"):
             if key not in d:
@@ -320,7 +289,7 @@ def load_campaign(source: dict | str | Path) -> Campaign:
     seen_points = set()
     for ti, t in enumerate(raw_tables):
         base = f"tables[{ti}]." if "tables" in d else ""
-        _check_keys(base.rstrip(".") or "campaign", t, TABLE_KEYS)
+        known_keys(base.rstrip(".") or "campaign", t, TABLE_KEYS)
         tname = t.get("name", f"table {ti + 1}")
         if not isinstance(tname, str) or not tname.strip() or len(tname) > MAX_NAME_CHARS:
             raise InputError(f"{base}name", f"must be a non-empty string of at most {MAX_NAME_CHARS} characters")
@@ -329,8 +298,8 @@ def load_campaign(source: dict | str | Path) -> Campaign:
         seen_names.add(tname)
         if "loadings_kg_m" not in t or "sea_states" not in t:
             raise InputError(f"{base}loadings_kg_m" if "loadings_kg_m" not in t else f"{base}sea_states", "is required")
-        kgs = [_num(f"{base}loadings_kg_m[{i}]", k, lo=0.0, lo_open=True, hi=v.depth_m * 3 if v.depth_m else None)
-               for i, k in enumerate(_list(f"{base}loadings_kg_m", t["loadings_kg_m"], 20))]
+        kgs = [number(f"{base}loadings_kg_m[{i}]", k, lo=0.0, lo_open=True, hi=v.depth_m * 3 if v.depth_m else None)
+               for i, k in enumerate(non_empty_list(f"{base}loadings_kg_m", t["loadings_kg_m"], 20))]
         if len(set(kgs)) != len(kgs):
             raise InputError(f"{base}loadings_kg_m", "must not repeat a loading")
         for i, kg in enumerate(kgs):
@@ -346,18 +315,18 @@ def load_campaign(source: dict | str | Path) -> Campaign:
         tables.append({"name": tname, "loadings_kg_m": kgs, "sea_states": seas})
 
     opts = d.get("options", {})
-    _check_keys("options", opts, set(OPTION_DEFAULTS))
+    known_keys("options", opts, set(OPTION_DEFAULTS))
     options = dict(OPTION_DEFAULTS)
     if "dt_s" in opts:
-        options["dt_s"] = _num("options.dt_s", opts["dt_s"], lo=0.001, hi=0.5)
+        options["dt_s"] = number("options.dt_s", opts["dt_s"], lo=0.001, hi=0.5)
     if "hull_panels" in opts:
-        options["hull_panels"] = _num("options.hull_panels", opts["hull_panels"], lo=100, hi=MAX_HULL_PANELS,
+        options["hull_panels"] = number("options.hull_panels", opts["hull_panels"], lo=100, hi=MAX_HULL_PANELS,
                                       integer=True)
     if "wetted_panels" in opts:
-        options["wetted_panels"] = _num("options.wetted_panels", opts["wetted_panels"], lo=50,
+        options["wetted_panels"] = number("options.wetted_panels", opts["wetted_panels"], lo=50,
                                         hi=MAX_WETTED_PANELS, integer=True)
     if "n_wave_components" in opts:
-        options["n_wave_components"] = _num("options.n_wave_components", opts["n_wave_components"],
+        options["n_wave_components"] = number("options.n_wave_components", opts["n_wave_components"],
                                             lo=MIN_WAVE_COMPONENTS, hi=MAX_WAVE_COMPONENTS, integer=True)
     if "roll_damping" in opts:
         if opts["roll_damping"] not in ROLL_DAMPING_OPTIONS:
@@ -395,29 +364,29 @@ def load_campaign(source: dict | str | Path) -> Campaign:
 
 
 def _criteria(raw) -> dict:
-    _check_keys("criteria", raw, CRITERIA_KEYS)
+    known_keys("criteria", raw, CRITERIA_KEYS)
     out = {k: None for k in LIMIT_KEYS}
     for k in ("zr_limit_m", "roll_limit_deg", "vm_limit_m3"):
         if raw.get(k) is not None:
-            out[k] = _num(f"criteria.{k}", raw[k], lo=0.0, lo_open=True)
+            out[k] = number(f"criteria.{k}", raw[k], lo=0.0, lo_open=True)
     if out["roll_limit_deg"] is not None and out["roll_limit_deg"] > 90.0:
         raise InputError("criteria.roll_limit_deg", "must be <= 90 deg (beyond is a capsize)")
     for k in ("capsize_probability_limit", "stability_failure_probability_limit"):
         if raw.get(k) is not None:
-            out[k] = _num(f"criteria.{k}", raw[k], lo=0.0, lo_open=True)
+            out[k] = number(f"criteria.{k}", raw[k], lo=0.0, lo_open=True)
             if out[k] >= 1.0:
                 raise InputError(f"criteria.{k}", "must lie in (0, 1)")
     if all(out[k] is None for k in LIMIT_KEYS):
         raise InputError("criteria", f"give at least one of {', '.join(LIMIT_KEYS)}")
-    out["exposure_s"] = _num("criteria.exposure_s", raw.get("exposure_s", HOURS_3_S), lo=0.0, lo_open=True,
+    out["exposure_s"] = number("criteria.exposure_s", raw.get("exposure_s", HOURS_3_S), lo=0.0, lo_open=True,
                              hi=30 * 86400.0)
-    out["risk"] = _num("criteria.risk", raw.get("risk", 0.01), lo=0.0, lo_open=True)
+    out["risk"] = number("criteria.risk", raw.get("risk", 0.01), lo=0.0, lo_open=True)
     if out["risk"] >= 1.0:
         raise InputError("criteria.risk", "must lie in (0, 1)")
     out["zr_reading"] = raw.get("zr_reading", "relative")
     if out["zr_reading"] not in ZR_READINGS:
         raise InputError("criteria.zr_reading", f"must be one of {', '.join(ZR_READINGS)}, got {out['zr_reading']!r}")
-    out["confidence"] = _num("criteria.confidence", raw.get("confidence", 0.95), lo=0.0, lo_open=True)
+    out["confidence"] = number("criteria.confidence", raw.get("confidence", 0.95), lo=0.0, lo_open=True)
     if out["confidence"] >= 1.0:
         raise InputError("criteria.confidence", "must lie in (0, 1)")
     return out

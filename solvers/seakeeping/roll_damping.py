@@ -42,6 +42,7 @@ import numpy as np
 
 from ..constants import G_M_S2, RHO_SEA_WATER_KG_M3
 from ..errors import InputError
+from ..validate import number
 
 NU_SEA_WATER_M2_S = 1.14e-6  # kinematic viscosity at about 15 C (the authors' program's value)
 METHODS = ("ikeda", "decay", "critical_fraction")
@@ -318,16 +319,6 @@ def decay_damping(alpha_1_per_s: float, beta_per_rad: float, roll_inertia_kg_m2:
                        details={"alpha_1_per_s": alpha_1_per_s, "beta_per_rad": beta_per_rad})
 
 
-def _finite(field_name: str, value, lo: float = 0.0, hi: float | None = None, lo_open: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise InputError(field_name, f"must be a finite number, got {value!r}")
-    x = float(value)
-    if (x <= lo if lo_open else x < lo) or (hi is not None and x > hi):
-        bound = f"{'>' if lo_open else '>='} {lo:g}" + ("" if hi is None else f" and <= {hi:g}")
-        raise InputError(field_name, f"must be {bound}, got {x:g}")
-    return x
-
-
 def parse_roll_damping(raw, field_name: str = "roll_damping") -> dict:
     """Validate a roll-damping definition (vessel file key ``roll_damping`` or
     a campaign option) and return it normalised:
@@ -356,22 +347,19 @@ def parse_roll_damping(raw, field_name: str = "roll_damping") -> dict:
                                                                                       "x_centre_m"}:
             raise InputError(f"{field_name}.bilge_keels", "must be an object with length_m and breadth_m "
                                                           "(one keel of the pair) and optionally x_centre_m")
-        keels = {"length_m": _finite(f"{field_name}.bilge_keels.length_m", bk["length_m"], lo_open=True),
-                 "breadth_m": _finite(f"{field_name}.bilge_keels.breadth_m", bk["breadth_m"], lo_open=True)}
+        keels = {"length_m": number(f"{field_name}.bilge_keels.length_m", bk["length_m"], 0.0, lo_open=True),
+                 "breadth_m": number(f"{field_name}.bilge_keels.breadth_m", bk["breadth_m"], 0.0, lo_open=True)}
         if "x_centre_m" in bk:
-            x = bk["x_centre_m"]
-            if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(float(x)):
-                raise InputError(f"{field_name}.bilge_keels.x_centre_m", f"must be a finite number, got {x!r}")
-            keels["x_centre_m"] = float(x)
+            keels["x_centre_m"] = number(f"{field_name}.bilge_keels.x_centre_m", bk["x_centre_m"])
         return {"method": "ikeda", "bilge_keels": keels}
     if method == "decay":
         for k in ("alpha_1_per_s", "beta_per_rad"):
             if k not in raw:
                 raise InputError(f"{field_name}.{k}", "is required for method decay")
-        return {"method": "decay", "alpha_1_per_s": _finite(f"{field_name}.alpha_1_per_s", raw["alpha_1_per_s"]),
-                "beta_per_rad": _finite(f"{field_name}.beta_per_rad", raw["beta_per_rad"])}
+        return {"method": "decay", "alpha_1_per_s": number(f"{field_name}.alpha_1_per_s", raw["alpha_1_per_s"], 0.0),
+                "beta_per_rad": number(f"{field_name}.beta_per_rad", raw["beta_per_rad"], 0.0)}
     return {"method": "critical_fraction",
-            "fraction": _finite(f"{field_name}.fraction", raw.get("fraction", DEFAULT_CRITICAL_FRACTION), hi=2.0)}
+            "fraction": number(f"{field_name}.fraction", raw.get("fraction", DEFAULT_CRITICAL_FRACTION), 0.0, 2.0)}
 
 
 def midship_section_area_m2(mesh, draft_m: float, x_m: float = 0.0) -> float:

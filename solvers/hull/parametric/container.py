@@ -33,7 +33,8 @@ import numpy as np
 from scipy.optimize import brentq, least_squares, minimize
 from scipy.special import betainc, gammaln
 
-from ...errors import InputError, LimitError, require_positive_finite, require_finite
+from ...errors import InputError, LimitError, require_finite, require_positive_finite
+from ...validate import integer, known_keys, number
 from ..geometry import HullGeometry
 from ..mesh import Mesh
 
@@ -593,35 +594,12 @@ def _params_key(params: dict) -> str:
         raise InputError(FIELD, "parameters must be plain JSON values (numbers, booleans, objects)") from None
 
 
-def _ratio(field_: str, value, lo: float, hi: float, *, lo_open=False, hi_open=False) -> float:
-    x = require_finite(field_, value)
-    if isinstance(value, bool):
-        raise InputError(field_, f"must be a number, got {value!r}")
-    ok_lo = x > lo if lo_open else x >= lo
-    ok_hi = x < hi if hi_open else x <= hi
-    if not (ok_lo and ok_hi):
-        raise InputError(field_, f"must lie in {'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}, got {x:g}")
-    return x
-
-
-def _int(field_: str, value, lo: int, hi: int) -> int:
-    if (isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value)
-            or float(value) != int(value)):
-        raise InputError(field_, f"must be an integer, got {value!r}")
-    v = int(value)
-    if not lo <= v <= hi:
-        raise InputError(field_, f"must lie in [{lo}, {hi}], got {v}")
-    return v
-
-
 def _options(field_: str, value, defaults: dict, allowed: dict) -> dict:
     if value is True or value is None:
         return dict(defaults)
     if not isinstance(value, dict):
         raise InputError(field_, f"must be true or an object with keys {', '.join(sorted(allowed))}, got {value!r}")
-    unknown = set(value) - set(allowed)
-    if unknown:
-        raise InputError(f"{field_}.{sorted(unknown)[0]}", f"unknown key; known: {', '.join(sorted(allowed))}")
+    known_keys(field_, value, allowed)
     out = dict(defaults)
     out.update(value)
     return out
@@ -629,11 +607,7 @@ def _options(field_: str, value, defaults: dict, allowed: dict) -> dict:
 
 def validate(params: dict) -> dict:
     """Checked, completed parameters (all defaults filled in). Raises InputError."""
-    if not isinstance(params, dict):
-        raise InputError(FIELD, "must be an object")
-    unknown = set(params) - _KNOWN
-    if unknown:
-        raise InputError(f"{FIELD}.{sorted(unknown)[0]}", f"unknown key for the container hull; known: {', '.join(sorted(_KNOWN))}")
+    known_keys(FIELD, params, _KNOWN)
     for k in ("lpp_m", "beam_m", "draft_m", "depth_m", *COEFFICIENT_KEYS, "lcb_m", "lcf_m"):
         if k not in params:
             raise InputError(f"{FIELD}.{k}", "is required for the container hull")
@@ -651,9 +625,9 @@ def validate(params: dict) -> dict:
     if not 1.5 <= B / T <= 6.0:
         raise InputError(f("draft_m"), f"B/T must lie in [1.5, 6] for a container ship, got {B / T:.3g}")
     CB, CWP, CM = (f(k) for k in COEFFICIENT_KEYS)
-    p["cb"] = _ratio(CB, params["block_coefficient"], 0.4, 0.9, lo_open=True, hi_open=True)
-    p["cwp"] = _ratio(CWP, params["waterplane_coefficient"], 0.6, 0.98, lo_open=True, hi_open=True)
-    p["cm"] = _ratio(CM, params["midship_coefficient"], 0.85, 0.998)
+    p["cb"] = number(CB, params["block_coefficient"], 0.4, 0.9, lo_open=True, hi_open=True, lenient=True)
+    p["cwp"] = number(CWP, params["waterplane_coefficient"], 0.6, 0.98, lo_open=True, hi_open=True, lenient=True)
+    p["cm"] = number(CM, params["midship_coefficient"], 0.85, 0.998, lenient=True)
     if p["cb"] >= p["cm"]:
         raise InputError(CB, f"must be less than midship_coefficient {p['cm']:g} (prismatic coefficient "
                          f"C_b/C_m < 1), got {p['cb']:g}")
@@ -688,25 +662,25 @@ def validate(params: dict) -> dict:
                                        "area_ratio": BULB_DEFAULTS["area_ratio"],
                                        "height_ratio": BULB_DEFAULTS["height_ratio"]}, {k: 1 for k in allowed})
         p["bulb"] = {
-            "length_m": _ratio(f("bulb.length_m"), o["length_m"], 0.0, 0.06 * L, lo_open=True),
-            "area_ratio": _ratio(f("bulb.area_ratio"), o["area_ratio"], 0.0, 0.2, lo_open=True),
-            "height_ratio": _ratio(f("bulb.height_ratio"), o["height_ratio"], 0.3, 0.9),
+            "length_m": number(f("bulb.length_m"), o["length_m"], 0.0, 0.06 * L, lo_open=True, lenient=True),
+            "area_ratio": number(f("bulb.area_ratio"), o["area_ratio"], 0.0, 0.2, lo_open=True, lenient=True),
+            "height_ratio": number(f("bulb.height_ratio"), o["height_ratio"], 0.3, 0.9, lenient=True),
         }
     transom = params.get("transom", True)
     if transom is False:
         raise InputError(f("transom"), "this family has a transom stern; give true or its parameters")
     o = _options(f("transom"), transom, TRANSOM_DEFAULTS, TRANSOM_DEFAULTS)
     p["transom"] = {
-        "immersion_ratio": _ratio(f("transom.immersion_ratio"), o["immersion_ratio"], 0.02, 0.4),
-        "width_ratio": _ratio(f("transom.width_ratio"), o["width_ratio"], 0.1, 0.95),
-        "section_coefficient": _ratio(f("transom.section_coefficient"), o["section_coefficient"], 0.5, 0.99),
-        "keel_rise_ratio": _ratio(f("transom.keel_rise_ratio"), o["keel_rise_ratio"], 0.05, 0.45),
+        "immersion_ratio": number(f("transom.immersion_ratio"), o["immersion_ratio"], 0.02, 0.4, lenient=True),
+        "width_ratio": number(f("transom.width_ratio"), o["width_ratio"], 0.1, 0.95, lenient=True),
+        "section_coefficient": number(f("transom.section_coefficient"), o["section_coefficient"], 0.5, 0.99, lenient=True),
+        "keel_rise_ratio": number(f("transom.keel_rise_ratio"), o["keel_rise_ratio"], 0.05, 0.45, lenient=True),
     }
-    p["flare_ratio"] = _ratio(f("flare_ratio"), params.get("flare_ratio", 0.5), 0.0, 2.0)
-    p["n_stations"] = _int(f("n_stations"), params.get("n_stations", MESH_DEFAULTS["n_stations"]), 20, 1000)
-    p["n_girth"] = _int(f("n_girth"), params.get("n_girth", MESH_DEFAULTS["n_girth"]), 6, 200)
-    p["n_topside"] = _int(f("n_topside"), params.get("n_topside", MESH_DEFAULTS["n_topside"]), 1, 100)
-    p["n_deck"] = _int(f("n_deck"), params.get("n_deck", MESH_DEFAULTS["n_deck"]), 1, 100)
+    p["flare_ratio"] = number(f("flare_ratio"), params.get("flare_ratio", 0.5), 0.0, 2.0, lenient=True)
+    p["n_stations"] = integer(f("n_stations"), params.get("n_stations", MESH_DEFAULTS["n_stations"]), 20, 1000)
+    p["n_girth"] = integer(f("n_girth"), params.get("n_girth", MESH_DEFAULTS["n_girth"]), 6, 200)
+    p["n_topside"] = integer(f("n_topside"), params.get("n_topside", MESH_DEFAULTS["n_topside"]), 1, 100)
+    p["n_deck"] = integer(f("n_deck"), params.get("n_deck", MESH_DEFAULTS["n_deck"]), 1, 100)
     name = params.get("name", "container")
     if not isinstance(name, str):
         raise InputError(f("name"), f"must be a string, got {name!r}")

@@ -102,6 +102,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ...errors import InputError, LimitError
+from ...validate import integer, known_keys, number_at
 from ..geometry import Bulwark, FreeingPort, HullGeometry
 from ..mesh import Mesh
 
@@ -160,72 +161,49 @@ def standard_sheer_m(lpp_m: float) -> tuple[float, float]:
     return 0.050 * base, 0.025 * base
 
 
-def _num(params: dict, key: str, default=None, lo=None, hi=None, *, lo_open=False, allow_none=False, prefix=FIELD):
-    field = f"{prefix}.{key}"
-    if key not in params or params[key] is None:
-        if default is None and not allow_none:
-            raise InputError(field, "is required")
-        return default
-    v = params[key]
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise InputError(field, f"must be a number, got {v!r}")
-    v = float(v)
-    if not math.isfinite(v):
-        raise InputError(field, "must be finite")
-    if lo is not None and (v < lo or (lo_open and v == lo)):
-        raise InputError(field, f"must be {'>' if lo_open else '>='} {lo:g}, got {v:g}")
-    if hi is not None and v > hi:
-        raise InputError(field, f"must be <= {hi:g}, got {v:g}")
-    return v
-
-
 def validate(params: dict) -> FishingHullParams:
     """Check ``params`` (the vessel file's hull object) and fill defaults.
 
     Raises :class:`InputError` naming ``hull.<key>`` and the broken rule.
     """
-    if not isinstance(params, dict):
-        raise InputError(FIELD, "must be an object")
     known = set(FishingHullParams.__dataclass_fields__) - set(_MESH_KEYS) - {"name"}
     known |= {"mesh", "name"}
-    for k in params:
-        if k not in known:
-            raise InputError(f"{FIELD}.{k}", f"unknown parameter for the fishing hull; known: {', '.join(sorted(known))}")
+    known_keys(FIELD, params, known)
 
-    L = _num(params, "lpp_m", None, 8.0, 80.0)
-    B = _num(params, "beam_m", None, 0.1 * L, L / 2.0)
-    T = _num(params, "draft_m", None, 0.1 * B, 0.8 * B)
-    D = _num(params, "depth_m", None, T, 3.0 * T, lo_open=True)
+    L = number_at(params, "lpp_m", FIELD, None, 8.0, 80.0)
+    B = number_at(params, "beam_m", FIELD, None, 0.1 * L, L / 2.0)
+    T = number_at(params, "draft_m", FIELD, None, 0.1 * B, 0.8 * B)
+    D = number_at(params, "depth_m", FIELD, None, T, 3.0 * T, lo_open=True)
     if D - T < 0.02 * T:
         raise InputError(f"{FIELD}.depth_m", f"freeboard depth_m - draft_m must be at least 2% of the draught, got {D - T:g} m")
-    cb = _num(params, "block_coefficient", None, 0.30, 0.80)
-    cwp = _num(params, "waterplane_coefficient", 0.80, 0.60, 0.95)
-    cm = _num(params, "midship_coefficient", 0.86, 0.55, 0.97)
-    lcb = _num(params, "lcb_m", None, -0.10 * L, 0.05 * L, allow_none=True)
+    cb = number_at(params, "block_coefficient", FIELD, None, 0.30, 0.80)
+    cwp = number_at(params, "waterplane_coefficient", FIELD, 0.80, 0.60, 0.95)
+    cm = number_at(params, "midship_coefficient", FIELD, 0.86, 0.55, 0.97)
+    lcb = number_at(params, "lcb_m", FIELD, None, -0.10 * L, 0.05 * L, allow_none=True)
     sf_std, sa_std = standard_sheer_m(L)
-    sheer_f = _num(params, "sheer_fore_m", sf_std, 0.0, 0.15 * L)
-    sheer_a = _num(params, "sheer_aft_m", sa_std, 0.0, 0.15 * L)
-    camber = _num(params, "camber_m", B / 50.0, 0.0, 0.1 * B)
-    tw = _num(params, "transom_width_m", 0.6 * B, 0.05 * B, 0.95 * B)
-    ti = _num(params, "transom_immersion_m", 0.15 * T, 0.0, 0.8 * T, lo_open=True)
-    run = _num(params, "run_length_m", 0.30 * L, 0.05 * L, 0.5 * L)
-    ffl = _num(params, "forefoot_length_m", 0.20 * L, 0.02 * L, 0.5 * L)
-    ffh = _num(params, "forefoot_height_m", 0.35 * T, 0.0, 0.8 * T)
-    flare = _num(params, "bow_flare_m", 0.06 * B, 0.0, 0.25 * B)
-    rake = _num(params, "stem_rake_m", 0.05 * L, 0.0, 0.2 * L)
-    fcl = _num(params, "forecastle_length_m", 0.0, 0.0, 0.5 * L)
-    fch = _num(params, "forecastle_height_m", FORECASTLE_STANDARD_HEIGHT_M if fcl > 0 else 0.0, 0.0, 4.0)
-    fcb = _num(params, "forecastle_break_m", 0.3, 0.05, 2.0)
+    sheer_f = number_at(params, "sheer_fore_m", FIELD, sf_std, 0.0, 0.15 * L)
+    sheer_a = number_at(params, "sheer_aft_m", FIELD, sa_std, 0.0, 0.15 * L)
+    camber = number_at(params, "camber_m", FIELD, B / 50.0, 0.0, 0.1 * B)
+    tw = number_at(params, "transom_width_m", FIELD, 0.6 * B, 0.05 * B, 0.95 * B)
+    ti = number_at(params, "transom_immersion_m", FIELD, 0.15 * T, 0.0, 0.8 * T, lo_open=True)
+    run = number_at(params, "run_length_m", FIELD, 0.30 * L, 0.05 * L, 0.5 * L)
+    ffl = number_at(params, "forefoot_length_m", FIELD, 0.20 * L, 0.02 * L, 0.5 * L)
+    ffh = number_at(params, "forefoot_height_m", FIELD, 0.35 * T, 0.0, 0.8 * T)
+    flare = number_at(params, "bow_flare_m", FIELD, 0.06 * B, 0.0, 0.25 * B)
+    rake = number_at(params, "stem_rake_m", FIELD, 0.05 * L, 0.0, 0.2 * L)
+    fcl = number_at(params, "forecastle_length_m", FIELD, 0.0, 0.0, 0.5 * L)
+    fch = number_at(params, "forecastle_height_m", FIELD, FORECASTLE_STANDARD_HEIGHT_M if fcl > 0 else 0.0, 0.0, 4.0)
+    fcb = number_at(params, "forecastle_break_m", FIELD, 0.3, 0.05, 2.0)
     if fcl > 0 and fch <= 0:
         raise InputError(f"{FIELD}.forecastle_height_m", "must be > 0 when forecastle_length_m > 0")
     if fcl > 0 and fcb >= fcl:
         raise InputError(f"{FIELD}.forecastle_break_m", "must be shorter than forecastle_length_m")
-    bh = _num(params, "bulwark_height_m", 1.0, 0.0, 3.0)
+    bh = number_at(params, "bulwark_height_m", FIELD, 1.0, 0.0, 3.0)
     x_stem = 0.5 * L + rake  # the stem at the deck
-    bxa = _num(params, "bulwark_x_aft_m", -0.5 * L, -0.5 * L, x_stem)
+    bxa = number_at(params, "bulwark_x_aft_m", FIELD, -0.5 * L, -0.5 * L, x_stem)
     # with a forecastle the well (and its bulwark) ends at the forecastle break;
     # None = resolved in build() from the deck edge
-    bxf = _num(params, "bulwark_x_fore_m", None if fcl > 0 else x_stem, -0.5 * L, x_stem, allow_none=True)
+    bxf = number_at(params, "bulwark_x_fore_m", FIELD, None if fcl > 0 else x_stem, -0.5 * L, x_stem, allow_none=True)
     if bh > 0 and bxf is not None and bxf - bxa < 0.05 * L:
         raise InputError(f"{FIELD}.bulwark_x_fore_m", "bulwark must extend at least 5% of lpp_m forward of bulwark_x_aft_m")
     rule = params.get("freeing_port_rule", "fishing")
@@ -238,17 +216,9 @@ def validate(params: dict) -> FishingHullParams:
         raise InputError(f"{FIELD}.freeing_ports", "must be a layout object or a list of ports")
 
     mesh = params.get("mesh", {}) or {}
-    if not isinstance(mesh, dict):
-        raise InputError(f"{FIELD}.mesh", "must be an object")
-    counts = {}
-    for k in mesh:
-        if k not in _MESH_KEYS:
-            raise InputError(f"{FIELD}.mesh.{k}", f"unknown; known: {', '.join(_MESH_KEYS)}")
-    for k, (dflt, lo, hi) in _MESH_KEYS.items():
-        v = mesh.get(k, dflt)
-        if isinstance(v, bool) or not isinstance(v, int) or not (lo <= v <= hi):
-            raise InputError(f"{FIELD}.mesh.{k}", f"must be an integer in [{lo}, {hi}], got {v!r}")
-        counts[k] = v
+    known_keys(f"{FIELD}.mesh", mesh, _MESH_KEYS)
+    counts = {k: integer(f"{FIELD}.mesh.{k}", mesh.get(k, dflt), lo, hi, int_only=True)
+              for k, (dflt, lo, hi) in _MESH_KEYS.items()}
 
     # form feasibility
     if run + ffl > 0.9 * L:
@@ -622,19 +592,15 @@ def layout_ports(lay: dict, x_aft_m: float, x_fore_m: float, bulwark_height_m: f
     """Freeing ports (both sides) of a well ``x_aft_m..x_fore_m`` from a layout
     ``{count_per_side, length_m, height_m, sill_m}`` (count from ``required``,
     the area per side, when omitted); ``pre`` names the field in errors."""
-    for k in lay:
-        if k not in _LAYOUT_KEYS:
-            raise InputError(f"{pre}.{k}", f"unknown layout key; known: {', '.join(sorted(_LAYOUT_KEYS))}")
+    known_keys(pre, lay, _LAYOUT_KEYS)
     bh = bulwark_height_m
-    h = _num(lay, "height_m", min(0.30, 0.45 * bh), 0.02, bh, prefix=pre)
-    sill = _num(lay, "sill_m", 0.0, 0.0, bh, prefix=pre)
+    h = number_at(lay, "height_m", pre, min(0.30, 0.45 * bh), 0.02, bh)
+    sill = number_at(lay, "sill_m", pre, 0.0, 0.0, bh)
     if sill + h > bh:
         raise InputError(f"{pre}.height_m", "sill_m + height_m must not exceed bulwark_height_m")
-    lp = _num(lay, "length_m", 0.80, 0.05, 5.0, prefix=pre)
+    lp = number_at(lay, "length_m", pre, 0.80, 0.05, 5.0)
     if lay and "count_per_side" in lay:
-        n = lay["count_per_side"]
-        if isinstance(n, bool) or not isinstance(n, int) or not (1 <= n <= 50):
-            raise InputError(f"{pre}.count_per_side", f"must be an integer in [1, 50], got {n!r}")
+        n = integer(f"{pre}.count_per_side", lay["count_per_side"], 1, 50, int_only=True)
     else:
         n = max(1, math.ceil(required / (lp * h) - 1e-9))
     l = x_fore_m - x_aft_m
@@ -681,18 +647,16 @@ def explicit_ports(items: list, x_aft_m: float, x_fore_m: float, bulwark_height_
         f = f"{pre}[{i}]"
         if not isinstance(d, dict):
             raise InputError(f, "must be an object with x_m, length_m, height_m, side")
-        for k in d:
-            if k not in _PORT_KEYS:
-                raise InputError(f"{f}.{k}", f"unknown; known: {', '.join(sorted(_PORT_KEYS))}")
+        known_keys(f, d, _PORT_KEYS)
         side = d.get("side")
         if side not in ("port", "starboard"):
             raise InputError(f"{f}.side", f"must be 'port' or 'starboard', got {side!r}")
-        lp = _num(d, "length_m", None, 0.0, 10.0, lo_open=True, prefix=f)
-        h = _num(d, "height_m", None, 0.0, bh, lo_open=True, prefix=f)
-        sill = _num(d, "sill_m", 0.0, 0.0, bh, prefix=f)
+        lp = number_at(d, "length_m", f, None, 0.0, 10.0, lo_open=True)
+        h = number_at(d, "height_m", f, None, 0.0, bh, lo_open=True)
+        sill = number_at(d, "sill_m", f, 0.0, 0.0, bh)
         if sill + h > bh + 1e-12:
             raise InputError(f"{f}.height_m", "sill_m + height_m must not exceed bulwark_height_m")
-        x = _num(d, "x_m", None, prefix=f)
+        x = number_at(d, "x_m", f, None)
         if x - 0.5 * lp < x_aft_m - 1e-9 or x + 0.5 * lp > x_fore_m + 1e-9:
             raise InputError(f"{f}.x_m", f"port must lie within the bulwark [{x_aft_m:g}, {x_fore_m:g}] m")
         ports.append(FreeingPort(x_m=x, length_m=lp, height_m=h, side=side, sill_m=sill))
