@@ -15,7 +15,6 @@ Imported meshes are cached per (file, mtime, units, scale).
 from __future__ import annotations
 
 import json
-import math
 import os
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -23,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from ..jsonfile import read_json_object
-from ..errors import InputError, require_positive_finite
+from ..errors import InputError, require_finite, require_positive_finite
 from ..validate import known_keys
 from .checks import MeshReport
 from .formats import UNITS_TO_M, read_mesh
@@ -224,12 +223,7 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
     kg = _number(d, "kg_m", required=False)
     gm_given = None
     if "gm_m" in d:
-        try:
-            gm_given = float(d["gm_m"])
-        except (TypeError, ValueError):
-            raise InputError("gm_m", f"must be a number, got {d['gm_m']!r}") from None
-        if not math.isfinite(gm_given):
-            raise InputError("gm_m", "must be finite")
+        gm_given = require_finite("gm_m", d["gm_m"])
     for key in ("published",):
         if key in d and not isinstance(d[key], dict):
             raise InputError(key, "must be an object of published values")
