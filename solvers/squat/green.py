@@ -1,51 +1,16 @@
 """Green function of a rectangular canal with a rigid still-water plane.
 
-The double-body flow in a canal of width W (walls at y_c = +-W/2 about the
-canal centre line) and depth h (bed z = -h, still-water plane z = 0 rigid)
-has a Neumann Green function made of all mirror images of a unit source in
-the four planes: x is untouched; in z the images of z' are z' + 2hk and
--z' + 2hk; in y_c those of y_c' are y_c' + 2Wm and W - y_c' + 2Wm. The
-image sum converges only like 1/N in each direction (a 2-D lattice of
-1/r terms diverges, the net source of a closed double body being zero is
-what makes the flow finite), so it is never summed directly. We write
-
-    G(x, x') = sum_images 1/r   (regularised; the 1/(4 pi) is applied later)
-
-in three exact, rapidly convergent pieces:
-
-1. **Parallel planes** (Breit 1991; bed and still-water plane): for one
-   column of z images at horizontal distance rho,
-
-       P(rho; z, z') = -(2/h) ln rho + (4/h) sum_n K0(n pi rho/h) cos(n pi z/h) cos(n pi z'/h)
-
-   (modal form, used for rho >= h, ~7 terms) or, for rho < h, the images
-   |k| <= K summed directly plus an analytic Euler-Maclaurin tail
-   (midpoint rule: ``sum_{k>K} f(k) = int_{K+1/2} f dk + f'(K+1/2)/24``,
-   error ~ (K)^-4), which is what fixes the 1/N convergence. The two forms
-   differ by a constant C(h) (the regularisation), computed once per h and
-   checked in the tests at several points.
-2. **Walls** (Newman 1992): the n = 0 mode of every wall-image column is a
-   2-D logarithm; their sum over the wall images is closed-form,
-   ``sum_m ln|w - 2iWm| = ln|sinh(pi w /(2W))|`` with w = xi + i eta, for the
-   direct (eta = y - y') and the mirrored (eta = y_c + y_c' - W) families.
-3. Only the few columns within 5 h (where K0 is not yet below 1e-8) carry
-   the evanescent modes.
-
-Infinite depth (h = inf): the walls play the role of the parallel planes
-(P with h -> W, z -> y_c - W/2), and the still-water mirror gives the two
-families z -+ z'. Infinite width: only the direct column. Both infinite:
-1/r + 1/r_mirror.
-
-The solver integrates a few **near images** exactly over the panels (the
-source itself, its still-water mirror, the bed mirror and the two z +- 2h
-translations; and these for the two nearest wall images) and takes the
-smooth **remainder** R = G - sum_near 1/r at the panel centroid; the
-doublet part of the remainder is its derivative along the source normal by
-central differences (R is smooth on the scale of min(h, W), the step is
-1e-4 of that).
-
-Additive constants of G are dropped throughout: they multiply the net
-source of the closed double body, which is zero.
+Neumann Green function of the double-body flow in a canal of width W (walls at
+y_c = +-W/2 about the canal centre line) and depth h (bed z = -h, rigid plane
+z = 0): all mirror images of a unit source, G = sum_images 1/r (regularised;
+the 1/(4 pi) applied later), summed in exact, rapidly convergent pieces:
+parallel planes by Breit's (1991) modal form (rho >= h) or direct images plus
+an Euler-Maclaurin tail (rho < h), the walls' logarithms in closed form
+(Newman 1992), evanescent modes only within 5 h. Infinite depth or width are
+limits of the same. The solver integrates the near images over the panels and
+takes the smooth remainder at the centroid. Additive constants of G are
+dropped (the closed double body's net source is zero). Derivation:
+docs/derivations/canal-green.md.
 """
 from __future__ import annotations
 
