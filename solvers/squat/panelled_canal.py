@@ -42,7 +42,7 @@ COARSEN = 1.2
 #: default truncation beyond the hull's ends, in max(section width, depth)
 TRUNCATION_WIDTHS = 1.0
 #: point (far-field) panel kernels only beyond this many panel sizes in the
-#: blocks that involve the canal (see the module docstring)
+#: blocks that involve the canal (docs/derivations/panelled-canal.md)
 CANAL_FAR_RATIO = 20.0
 #: no canal panel side below this fraction of the base panel size
 MIN_PANEL_FRACTION = 1.0 / 256.0
@@ -121,7 +121,7 @@ def canal_cells(points_y_z_m: np.ndarray, hull_points_m: np.ndarray, size_m: flo
     s arc length along the polyline segment) of the section polyline
     (points in the ship's y, z), refined until each side is at most
     ``distance_ratio`` x the distance of the cell centre to the nearest
-    hull point (see the module docstring). Returns the cells and the base
+    hull point (docs/derivations/panelled-canal.md). Returns the cells and the base
     x stations. Raises LimitError beyond ``max_cells``."""
     a, b = points_y_z_m[:-1], points_y_z_m[1:]
     length = np.hypot(*(b - a).T)

@@ -84,7 +84,7 @@ from .spreading import CosineSpreading
 MAX_COMPONENTS = 200_000
 """Upper bound on the number of harmonic components of one realisation."""
 DEFAULT_COMPONENTS = 200
-"""Default N of a random-in-band realisation (the module docstring says why)."""
+"""Default N of a random-in-band realisation (why: docs/derivations/wave-components.md)."""
 MIN_COMPONENTS = 16
 """Fewest components :func:`realise` accepts (fewer do not make an irregular sea)."""
 FREQUENCY_SAMPLINGS = ("random_in_band", "band_centre")
@@ -526,7 +526,7 @@ def band_resolved_components(spectrum: WaveSpectrum, *, heading_rad: float, dura
     at 6 kn for omega up to 5 rad/s; spread seas take the worst direction).
     The default and minimum N of a band-centred record (which would repeat
     sooner); with random frequencies in the bands, the N at which the line
-    spectrum resolves the record (c >= 1, see the module docstring).
+    spectrum resolves the record (c >= 1, docs/derivations/wave-components.md).
     """
     beta = require_finite("heading_rad", heading_rad)
     dur = require_positive_finite("duration_s", duration_s)
@@ -555,7 +555,7 @@ def realise(spectrum: WaveSpectrum, *, heading_rad: float, duration_s: float, se
     repeat for any N) or "band_centre" (its envelope repeats after
     2 pi / d omega; for comparison only).
     ``n_components`` N: with "random_in_band" default
-    :data:`DEFAULT_COMPONENTS` (200; the module docstring says why), any N in
+    :data:`DEFAULT_COMPONENTS` (200; docs/derivations/wave-components.md says why), any N in
     [:data:`MIN_COMPONENTS`, :data:`MAX_COMPONENTS`] accepted; with
     "band_centre" default and minimum :func:`band_resolved_components` (with
     ``frame_speed_m_s`` U, the ship's speed for records used in the frame
