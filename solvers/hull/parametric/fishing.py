@@ -4,94 +4,14 @@ cambered deck, bulwark with freeing ports.
 
 ``build(params) -> HullGeometry`` returns a closed, watertight panel mesh in
 the ship frame (x forward from midship, y to port, z up from the keel; normals
-out of the hull) whose top is the deck surface, plus the deck edge, the
+out of the hull; metres) whose top is the deck surface, plus the deck edge, the
 bulwark and the freeing ports both sides (what the water-on-deck model needs).
-
-Form (all lengths in metres, x0 the "underwater" longitudinal coordinate,
--L/2 = aft perpendicular = transom at the waterline, +L/2 = forward
-perpendicular = stem at the waterline; t = |x0|/(L/2)):
-
-* design waterline half-breadth ``b(x0)``: forward ``B/2 (1 - t^p)``, aft
-  ``b_t + (B/2 - b_t)(1 - t^p)`` with ``b_t`` half the transom width; one
-  exponent p fore and aft, solved in closed form from the waterplane
-  coefficient (waterline is exactly the one the coefficient describes).
-* keel line: on the baseline amidships, rising parabolically over
-  ``run_length_m`` to the transom bottom ``T - transom_immersion_m`` and over
-  ``forefoot_length_m`` to ``forefoot_height_m`` at the stem.
-* sections below the waterline: ``y = b (1 - (1 - zeta)^n)`` with
-  ``zeta = (z - z_keel)/(T - z_keel)``; the sectional area coefficient is
-  ``n/(n+1)``. A round-bilge family: n = 1 is a V section, large n a box with a
-  soft bilge; the deadrise at the keel is ``atan((T - z_keel)/(n b))``.
-  Amidships ``n_m = C_m/(1 - C_m)`` from the midship coefficient; towards the
-  ends ``n = n_e + (n_m - n_e)(1 - t^2)^s`` with n_e = 1 (V) at the stem and
-  2 at the transom, and the blend exponents s (fore and aft) solved so that
-  the displaced volume gives the block coefficient exactly and, when
-  ``lcb_m`` is given, the centre of buoyancy lies there (else s_fore = s_aft).
-* topsides: straight from the waterline to the deck edge; wall sided aft of
-  midship, flared forward (deck half-breadth ``B/2 (1 - t^p_d)`` with p_d set
-  by ``bow_flare_m`` at t = 0.75) and the stem raked forward above the
-  waterline by up to ``stem_rake_m`` at the deck.
-* deck at side: ``D + sheer (x/(L/2))^2`` (parabolic, like the ICLL standard
-  sheer profile), fore and aft values separately; camber parabolic across
-  the deck, ``camber_m`` at the centreline amidships, scaled with the local
-  deck half-breadth.
-* the transom is a flat vertical plate at x = -L/2 up to the deck.
-
-The hull is flush decked unless ``forecastle_length_m`` > 0 raises the deck
-forward (a closed forecastle, its aft bulkhead a steep smooth break that is
-part of the deck surface); no wheelhouse or casing is modelled, so righting
-levers are those of the hull up to the weather deck (bulwarks are not
-watertight and are not part of the closed surface).
-
-Parameters (``params`` keys; lengths in m, x in the ship frame; defaults in
-brackets; ``required`` ones come from the vessel file's particulars):
-
-=========================  ===================================================
-``lpp_m``, ``beam_m``,     required: Lpp, moulded beam, design draught, depth
-``draft_m``, ``depth_m``   to the deck at side amidships
-``block_coefficient``      required, C_b = volume / (Lpp B T)
-``waterplane_coefficient`` C_wp of the design waterline [0.80]
-``midship_coefficient``    C_m [0.86]
-``lcb_m``                  LCB from midship, + forward [None: s_fore = s_aft]
-``sheer_fore_m``/``_aft_m`` sheer at the FP / AP [ICLL standard sheer]
-``camber_m``               deck camber at the centreline amidships [B/50]
-``transom_width_m``        transom width (waterline = deck, wall sided) [0.6 B]
-``transom_immersion_m``    transom bottom below the waterline, > 0 [0.15 T]
-``run_length_m``           length of the aft keel rise [0.3 L]
-``forefoot_length_m``,     length and height at the stem of the fore keel
-``forefoot_height_m``      rise [0.2 L, 0.35 T]
-``bow_flare_m``            deck minus waterline half-breadth at 0.375 L fwd
-                           [0.06 B]
-``stem_rake_m``            stem rake at the deck, forward of the FP [0.05 L]
-``forecastle_length_m``    forecastle from its aft bulkhead to the FP, 0 =
-                           flush deck [0]
-``forecastle_height_m``    forecastle deck above the main deck [1.80, ICLL
-                           reg. 33 standard height for L <= 30 m]
-``forecastle_break_m``     length of the (smoothstep) rise at its bulkhead
-                           [0.3]
-``bulwark_height_m``       above the deck at side, 0 = none [1.0]
-``bulwark_x_aft_m``,       bulwark extent along the deck edge [transom,
-``bulwark_x_fore_m``       stem at the deck, or the forecastle break]
-``freeing_port_rule``      ``"fishing"`` or ``"load_line"`` [fishing]
-``freeing_ports``          layout ``{count_per_side, length_m [0.8],
-                           height_m [0.3], sill_m [0]}`` (count from the rule
-                           when omitted) or a list of ports ``{x_m, length_m,
-                           height_m, side, sill_m}``
-``mesh``                   ``{n_stations [48], n_below [12], n_above [4],
-                           n_deck [5]}`` panel counts per half section;
-                           at most MAX_PANELS panels
-``name``                   label
-=========================  ===================================================
-
-Freeing ports: per side ``A = K l`` (fishing-vessel rule, Torremolinos
-Protocol reg. II/12 as e.g. in NZ Maritime Rule 40D.23; K = 0.07 for L >= 24 m,
-0.035 at 12 m, linear between) or, with ``freeing_port_rule = "load_line"``,
-ICLL 1966/88 reg. 24(1): ``A = 0.7 + 0.035 l`` for l <= 20 m, ``0.07 l`` above;
-in both l <= 0.7 L and +/- 0.004 m^2 per metre of well per 0.1 m of average
-bulwark height above 1.2 m / below 0.9 m. The ports sit on the deck (sill 0 by
-default: "lower edges as near the deck as practicable", IS Code A.749(18) 6.8.1),
-two thirds of them in the half of the well around the lowest point of the
-sheer (a layout choice after load-line practice, not a checked rule).
+The offsets are closed-form (waterline from C_wp, sections y = b (1 - (1 - zeta)^n)
+with the blend solved for C_b and LCB); bulwarks are not part of the closed
+surface. Freeing-port area by the Torremolinos Protocol reg. II/12
+(``"fishing"``) or ICLL 1966/88 reg. 24(1) (``"load_line"``). The form, the
+parameter table (keys, units, defaults) and the port rules: docs/hulls-fishing.md.
+Bad input raises ``InputError("hull.<key>", rule)``.
 """
 from __future__ import annotations
 
