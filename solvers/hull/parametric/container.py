@@ -16,133 +16,10 @@ Frame and units (docs/conventions.md): ship frame, x forward from midship
 the centre of buoyancy / flotation (negative = aft of midship); ``if_m4`` is
 the waterplane second moment int x^2 dA about midship (not about the LCF).
 
-Inputs (``params``; every key has its unit in its name, coefficients are
-dimensionless and based on Lpp, B, T)
---------------------------------------------------------------------------
-required: ``lpp_m``, ``beam_m``, ``draft_m`` (design draught T), ``depth_m``
-(moulded depth D to a flat deck), ``block_coefficient`` (C_b = V/(Lpp B T),
-bulb included), ``waterplane_coefficient`` (C_wp = A_w/(Lpp B)),
-``midship_coefficient`` (C_m = A_M/(B T), the largest section), ``lcb_m``,
-``lcf_m``. (The same coefficient keys as the other parametric families.)
-optional: ``if_m4``; ``bulb`` (``true`` = defaults, ``false`` = none, or
-``{"length_m", "area_ratio", "height_ratio"}``: protrusion ahead of the FP (> 0),
-A_BT/A_M at the FP, height of the bulb top at the FP / T; defaults
-0.025 Lpp, 0.08, 0.7 - mid-range of Kracht's (1978) statistics
-C_LPR = 0.018-0.031, C_ABT = 0.064-0.122); ``transom`` (``true`` or
-``{"immersion_ratio", "width_ratio", "section_coefficient",
-"keel_rise_ratio"}``: transom draught / T, waterline half-breadth at the
-transom / (B/2), section coefficient of the immersed transom, length of the
-aft keel rise / Lpp; defaults 0.08, 0.4, 0.9, 0.25); ``flare_ratio`` (deck
-outline fullness above the DWL, 0 = wall-sided, default 0.5); mesh
-resolution ``n_stations`` (120), ``n_girth`` (40 panels keel to waterline),
-``n_topside`` (10), ``n_deck`` (8); ``name``. Unknown keys are refused.
-
-Method
-------
-1. *Curves.* With u = x/Lpp + 1/2 (0 at the AP, 1 at the FP) the sectional
-   area curve a(u) = A(x)/A_M and the design waterline w(u) = b(x)/(B/2) are
-   each an aft run, a parallel part (= 1) and a fore run; a run of length l
-   going from the shoulder (s = 0) to the end value e (s = 1) is
-   ``1 - (1 - e) I_s(alpha, beta)`` with I the regularised incomplete beta
-   function: smooth (tangent) at the shoulder for alpha > 1, beta sets the
-   end (beta = 1 a finite entrance angle, beta > 1 tangent, hollow).
-   End values: SAC a(0) = transom area / A_M, a(1) = A_BT/A_M; DWL w(0) =
-   transom width ratio, w(1) = 0 (stem). Ahead of the FP the bulb nose adds
-   a(u) = a(1) nu((u - 1)/lambda) (nose length lambda Lpp), nu the nose's
-   own sectional-area shape (step 3), tabulated once per bulb; the moments
-   of the beta runs are analytic and those of the tabulated nose exact for
-   its piecewise-linear interpolant, so the fit is cheap and exact.
-2. *Fit.* The run lengths and (alpha, beta) of each curve are those
-   closest to nominal shapes (SAC alpha 2, beta 1.5; DWL alpha 2, beta 1;
-   least squared relative deviation) that meet the targets exactly:
-   ``scipy.optimize.minimize(method="SLSQP")`` with C_p = C_b/C_m and LCB
-   (SAC), C_wp, LCF and, if given, I_f (DWL) as equality constraints, and
-   for the DWL the inequality w(u) >= a(u) C_m T / ((T - z_k) 0.99), so the
-   waterline is wide enough for every section under it (except within the
-   bulb's reach). Shoulders stay within [0.05, 0.5] Lpp of the ends, so
-   midship lies in the parallel parts and A(0) = A_M. If SLSQP misses, a
-   weighted least-squares compromise decides which input to blame (I_f
-   before LCF/LCB before the area coefficient: the last one without which
-   the rest can be met) and InputError names it. Without ``if_m4`` the I_f
-   is whatever the nominal waterline shape gives.
-3. *Sections.* At each station (120 by default, three times denser at the
-   ends than amidships) the section between the keel point (0, z_k) and the
-   waterline point (b, T) has the quadrant coefficient c = A/(2 b (T - z_k)),
-   and its shape is solved from c exactly (vectorised bisection on the
-   closed-form area):
-   - c >= pi/4: superellipse y = b (1 - (1 - eta)^n)^(1/n), eta = (z - z_k)/(T - z_k),
-     area Gamma(1+1/n)^2/Gamma(1+2/n); n = 2 an ellipse, n ~ 9 the flat
-     bottomed, wall-sided midship section of C_m 0.984 (an equivalent bilge
-     radius of about 6 m on the seed ship);
-   - c < pi/4: "wineglass" y = b (1 - (1 - eta)^2)^p, area
-     sqrt(pi)/2 Gamma(p+1)/Gamma(p+3/2): hollow, skeg-like at the keel,
-     vertical at the waterline (aft body above the rising keel).
-   Both are the ellipse at c = pi/4, so the shape is continuous along x.
-   The keel rises over the last ``keel_rise_ratio`` Lpp as
-   z_k = (T - T_tr) (1 - s)^2 up to the transom bottom T_tr = immersion T.
-   *Bulb:* from the FP aft, while a forebody section would need c > 0.92
-   (within 0.2 Lpp of the FP), the superellipse stays at c = 0.92 and the
-   rest of the area is carried by the bulb body y = r_y q(zeta),
-   zeta = (z - r_z)/r_z (half-height r_z = height T/2, bottom on the keel),
-   joined by a smooth maximum (exponent 8), its scale r_y solved per
-   station (brentq on the polyline area). q is the ellipse sqrt(1 - zeta^2)
-   up to zeta_f and above it the *stem fillet*: a parabola in zeta leaving
-   the ellipse with its slope (C1) and reaching q = 0 at the DWL with
-   STEM_RAKE_RATIO (1: the same slope, a straight raked forefoot) times
-   it; zeta_f solves zeta_f (zeta_DWL - zeta_f)/(1 - zeta_f^2) =
-   2/(1 + STEM_RAKE_RATIO) (0.54 on the seed ship: the profile leaves the
-   nose ellipse 9.2 m above the keel, 7.7 m ahead of the FP, and meets the
-   DWL at the FP raked 44 degrees). So the bulb fairs into the stem: the
-   profile and the sections are C1 there, with no notch between the bulb
-   top and the stem (the earlier ellipse-plus-vertical-stem had a
-   right-angled one whose sliver panels made the trim moment diverge with
-   the mesh). At the FP the section is the bulb body alone, area A_BT;
-   ahead of it, at t = d/l_b, y = r_y sqrt(q^2 - t^2) (for the pure ellipse
-   the old ellipsoidal nose), whose profile is FP + l_b q(zeta). The
-   waterline is untouched (q = 0 at the DWL). So the narrow entrance of a
-   fine DWL sits above a bulbous forefoot, as on real ships. What is not
-   C1: the DWL point of the stem, where the raked forefoot meets the
-   vertical stem above (a concave corner of the double body, which the
-   flow stagnates into; no suction), and the bulb's plan view at the FP
-   (r_y(x) aft of it has a slope, the nose none; a shallow crease).
-   Above the waterline y = b + (b_deck - b) zeta^2 (vertical tangent at the
-   DWL) up to the deck outline b_deck = (B/2) w^(1/(1 + flare_ratio)).
-4. *Mesh.* Port half as structured quads (stations x girth points spaced
-   evenly in arc length), flat deck, flat vertical transom at the AP,
-   bulb nose (NOSE_STATIONS stations, denser at the FP and the tip)
-   ahead of the FP, vertical stem above the DWL;
-   mirrored to starboard; centreline, stem and collapsed vertices welded;
-   quads with a repeated vertex become ``[a, b, c, c]`` triangles,
-   zero-thickness centreline faces are dropped. The result is closed and
-   oriented outward.
-
-Assumptions and limits
-----------------------
-* The waterline spans AP to FP (no stern overhang beyond the AP, no
-  forward rake above the bulb), and the transom is immersed
-  (``immersion_ratio >= 0.02``); closed cruiser sterns are not in this
-  family. No skeg, rudder, propeller or bilge keels.
-* ``midship_coefficient`` is the maximum section coefficient; midship lies
-  in the parallel middle body, so it is also the midship coefficient.
-* Range checks (InputError naming the field): 0.4 < C_b < 0.9,
-  0.6 < C_wp < 0.98, 0.85 <= C_m <= 0.998, C_b < C_m, C_b <= C_wp C_m
-  (otherwise the sections would have to be, on average, fuller than the
-  midship section), |lcb_m|, |lcf_m| <= 0.1 Lpp, A_w lcf^2 < I_f < A_w Lpp^2/4
-  (Steiner / all area at the ends), 3 <= Lpp/B <= 12, 1.5 <= B/T <= 6.
-  A target the curve family cannot reach names that input (I_f is blamed
-  before LCF/LCB before the area coefficient, by refitting without it).
-* Sections the families cannot realise (c outside [0.063, 0.9995]) raise
-  InputError("hull", ...) naming the station: the SAC and DWL do not fit
-  each other there (e.g. LCB far forward of LCF, a very fine waterline
-  under a full SAC at the bow without a bulb).
-* Accuracy: the design curves meet their targets to 1e-4 (typically
-  1e-12); each meshed section's polygon area is within 0.3 % of A(x) (40
-  girth panels); mesh hydrostatics agree with the curves to about 0.05 %
-  in V, 0.01 % in A_w and I_f (MEGA JUMBO, default resolution).
-* Mesh size is bounded (at most 200,000 panels; LimitError above).
-* Build time for the default resolution is about 0.1 s (0.03 s fit,
-  0.04 s mesh on an idle core); results are cached per parameter set
-  (every squat study builds the same hull).
+Inputs (the parameter table), the method (curves, fit, sections, bulb and
+stem fillet, mesh) and the assumptions and limits: docs/hulls-container.md.
+Bad input raises ``InputError("hull.<key>", rule)``; more than 200,000 panels
+raise LimitError. Bulb defaults from Kracht (1978).
 """
 from __future__ import annotations
 
@@ -156,7 +33,8 @@ import numpy as np
 from scipy.optimize import brentq, least_squares, minimize
 from scipy.special import betainc, gammaln
 
-from ...errors import InputError, LimitError, require_positive_finite, require_finite
+from ...errors import InputError, LimitError, require_finite, require_positive_finite
+from ...validate import integer, known_keys, number
 from ..geometry import HullGeometry
 from ..mesh import Mesh
 
@@ -716,35 +594,12 @@ def _params_key(params: dict) -> str:
         raise InputError(FIELD, "parameters must be plain JSON values (numbers, booleans, objects)") from None
 
 
-def _ratio(field_: str, value, lo: float, hi: float, *, lo_open=False, hi_open=False) -> float:
-    x = require_finite(field_, value)
-    if isinstance(value, bool):
-        raise InputError(field_, f"must be a number, got {value!r}")
-    ok_lo = x > lo if lo_open else x >= lo
-    ok_hi = x < hi if hi_open else x <= hi
-    if not (ok_lo and ok_hi):
-        raise InputError(field_, f"must lie in {'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}, got {x:g}")
-    return x
-
-
-def _int(field_: str, value, lo: int, hi: int) -> int:
-    if (isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value)
-            or float(value) != int(value)):
-        raise InputError(field_, f"must be an integer, got {value!r}")
-    v = int(value)
-    if not lo <= v <= hi:
-        raise InputError(field_, f"must lie in [{lo}, {hi}], got {v}")
-    return v
-
-
 def _options(field_: str, value, defaults: dict, allowed: dict) -> dict:
     if value is True or value is None:
         return dict(defaults)
     if not isinstance(value, dict):
         raise InputError(field_, f"must be true or an object with keys {', '.join(sorted(allowed))}, got {value!r}")
-    unknown = set(value) - set(allowed)
-    if unknown:
-        raise InputError(f"{field_}.{sorted(unknown)[0]}", f"unknown key; known: {', '.join(sorted(allowed))}")
+    known_keys(field_, value, allowed)
     out = dict(defaults)
     out.update(value)
     return out
@@ -752,11 +607,7 @@ def _options(field_: str, value, defaults: dict, allowed: dict) -> dict:
 
 def validate(params: dict) -> dict:
     """Checked, completed parameters (all defaults filled in). Raises InputError."""
-    if not isinstance(params, dict):
-        raise InputError(FIELD, "must be an object")
-    unknown = set(params) - _KNOWN
-    if unknown:
-        raise InputError(f"{FIELD}.{sorted(unknown)[0]}", f"unknown key for the container hull; known: {', '.join(sorted(_KNOWN))}")
+    known_keys(FIELD, params, _KNOWN)
     for k in ("lpp_m", "beam_m", "draft_m", "depth_m", *COEFFICIENT_KEYS, "lcb_m", "lcf_m"):
         if k not in params:
             raise InputError(f"{FIELD}.{k}", "is required for the container hull")
@@ -774,9 +625,9 @@ def validate(params: dict) -> dict:
     if not 1.5 <= B / T <= 6.0:
         raise InputError(f("draft_m"), f"B/T must lie in [1.5, 6] for a container ship, got {B / T:.3g}")
     CB, CWP, CM = (f(k) for k in COEFFICIENT_KEYS)
-    p["cb"] = _ratio(CB, params["block_coefficient"], 0.4, 0.9, lo_open=True, hi_open=True)
-    p["cwp"] = _ratio(CWP, params["waterplane_coefficient"], 0.6, 0.98, lo_open=True, hi_open=True)
-    p["cm"] = _ratio(CM, params["midship_coefficient"], 0.85, 0.998)
+    p["cb"] = number(CB, params["block_coefficient"], 0.4, 0.9, lo_open=True, hi_open=True, lenient=True)
+    p["cwp"] = number(CWP, params["waterplane_coefficient"], 0.6, 0.98, lo_open=True, hi_open=True, lenient=True)
+    p["cm"] = number(CM, params["midship_coefficient"], 0.85, 0.998, lenient=True)
     if p["cb"] >= p["cm"]:
         raise InputError(CB, f"must be less than midship_coefficient {p['cm']:g} (prismatic coefficient "
                          f"C_b/C_m < 1), got {p['cb']:g}")
@@ -811,25 +662,25 @@ def validate(params: dict) -> dict:
                                        "area_ratio": BULB_DEFAULTS["area_ratio"],
                                        "height_ratio": BULB_DEFAULTS["height_ratio"]}, {k: 1 for k in allowed})
         p["bulb"] = {
-            "length_m": _ratio(f("bulb.length_m"), o["length_m"], 0.0, 0.06 * L, lo_open=True),
-            "area_ratio": _ratio(f("bulb.area_ratio"), o["area_ratio"], 0.0, 0.2, lo_open=True),
-            "height_ratio": _ratio(f("bulb.height_ratio"), o["height_ratio"], 0.3, 0.9),
+            "length_m": number(f("bulb.length_m"), o["length_m"], 0.0, 0.06 * L, lo_open=True, lenient=True),
+            "area_ratio": number(f("bulb.area_ratio"), o["area_ratio"], 0.0, 0.2, lo_open=True, lenient=True),
+            "height_ratio": number(f("bulb.height_ratio"), o["height_ratio"], 0.3, 0.9, lenient=True),
         }
     transom = params.get("transom", True)
     if transom is False:
         raise InputError(f("transom"), "this family has a transom stern; give true or its parameters")
     o = _options(f("transom"), transom, TRANSOM_DEFAULTS, TRANSOM_DEFAULTS)
     p["transom"] = {
-        "immersion_ratio": _ratio(f("transom.immersion_ratio"), o["immersion_ratio"], 0.02, 0.4),
-        "width_ratio": _ratio(f("transom.width_ratio"), o["width_ratio"], 0.1, 0.95),
-        "section_coefficient": _ratio(f("transom.section_coefficient"), o["section_coefficient"], 0.5, 0.99),
-        "keel_rise_ratio": _ratio(f("transom.keel_rise_ratio"), o["keel_rise_ratio"], 0.05, 0.45),
+        "immersion_ratio": number(f("transom.immersion_ratio"), o["immersion_ratio"], 0.02, 0.4, lenient=True),
+        "width_ratio": number(f("transom.width_ratio"), o["width_ratio"], 0.1, 0.95, lenient=True),
+        "section_coefficient": number(f("transom.section_coefficient"), o["section_coefficient"], 0.5, 0.99, lenient=True),
+        "keel_rise_ratio": number(f("transom.keel_rise_ratio"), o["keel_rise_ratio"], 0.05, 0.45, lenient=True),
     }
-    p["flare_ratio"] = _ratio(f("flare_ratio"), params.get("flare_ratio", 0.5), 0.0, 2.0)
-    p["n_stations"] = _int(f("n_stations"), params.get("n_stations", MESH_DEFAULTS["n_stations"]), 20, 1000)
-    p["n_girth"] = _int(f("n_girth"), params.get("n_girth", MESH_DEFAULTS["n_girth"]), 6, 200)
-    p["n_topside"] = _int(f("n_topside"), params.get("n_topside", MESH_DEFAULTS["n_topside"]), 1, 100)
-    p["n_deck"] = _int(f("n_deck"), params.get("n_deck", MESH_DEFAULTS["n_deck"]), 1, 100)
+    p["flare_ratio"] = number(f("flare_ratio"), params.get("flare_ratio", 0.5), 0.0, 2.0, lenient=True)
+    p["n_stations"] = integer(f("n_stations"), params.get("n_stations", MESH_DEFAULTS["n_stations"]), 20, 1000)
+    p["n_girth"] = integer(f("n_girth"), params.get("n_girth", MESH_DEFAULTS["n_girth"]), 6, 200)
+    p["n_topside"] = integer(f("n_topside"), params.get("n_topside", MESH_DEFAULTS["n_topside"]), 1, 100)
+    p["n_deck"] = integer(f("n_deck"), params.get("n_deck", MESH_DEFAULTS["n_deck"]), 1, 100)
     name = params.get("name", "container")
     if not isinstance(name, str):
         raise InputError(f("name"), f"must be a string, got {name!r}")
