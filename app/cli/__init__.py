@@ -30,6 +30,18 @@ class CLIError(Exception):
     """An error meant for the user: printed without a traceback, exit code 2."""
 
 
+# Top-level modules of the optional extras (pyproject.toml): a command run on an install
+# without its extra names the extra to install rather than ending in a traceback.
+EXTRA_OF_MODULE: dict[str, str] = {
+    **dict.fromkeys(
+        ("fastapi", "starlette", "uvicorn", "pydantic", "pydantic_settings", "sqlalchemy", "alembic",
+         "celery", "kombu", "redis", "psycopg", "multipart", "httpx", "limits", "fastapi_offline"),
+        "service",
+    ),
+    "matplotlib": "plots",
+}
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="fairway",
@@ -71,6 +83,16 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except ValueError as exc:  # library input errors name the field in the message
         print(f"fairway: error: {exc}", file=sys.stderr)
+        return 2
+    except ModuleNotFoundError as exc:
+        extra = EXTRA_OF_MODULE.get((exc.name or "").partition(".")[0])
+        if extra is None:
+            raise
+        print(
+            f"fairway: error: `fairway {args.command}` needs the '{extra}' extra (no module {exc.name!r}): "
+            f"pip install 'fairway[{extra}]' (from a checkout: pip install -e '.[{extra}]')",
+            file=sys.stderr,
+        )
         return 2
     return int(rc or 0)
 
