@@ -13,14 +13,15 @@ ENV PYTHONDONTWRITEBYTECODE=1 \
     NUMBA_CACHE_DIR=/srv/fairway/numba-cache
 
 WORKDIR /srv/fairway
-COPY pyproject.toml README.md ./
+COPY pyproject.toml README.md constraints.txt ./
 COPY app ./app
 COPY solvers ./solvers
 COPY workers ./workers
 COPY migrations ./migrations
+# The service extra (API, workers, figures) at the versions CI tests (constraints.txt).
 # `fairway warm`: the solver's kernels compiled into the image (the first study of a container then
 # takes seconds, not minutes; the seakeeping group needs hull files and is left to the worker).
-RUN pip install . \
+RUN pip install -c constraints.txt '.[service]' \
     && useradd --system --uid 10001 --home-dir /data fairway \
     && mkdir -p /data /hulls && chown fairway /data \
     && fairway warm --only squat,panelled \

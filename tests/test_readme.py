@@ -39,7 +39,27 @@ def test_home_and_no_stale_promises():
 def test_set_up_command_blocks_unchanged():
     blocks = dict(re.findall(r"<!-- (serve-command|test-command) -->\n```sh\n(.*?)\n```\n<!-- /\1 -->", README, re.S))
     assert blocks == {
-        "serve-command": "python3 -m venv .venv && .venv/bin/pip install -e . && .venv/bin/fairway serve",
-        "test-command": "python3 -m venv .venv && .venv/bin/pip install -e '.[test]' && .venv/bin/fairway warm && "
-                        ".venv/bin/python -m pytest",
+        "serve-command": "python3 -m venv .venv && .venv/bin/pip install -e '.[service]' && .venv/bin/fairway serve",
+        "test-command": "python3 -m venv .venv && .venv/bin/pip install -c constraints.txt -e '.[dev]' && "
+                        ".venv/bin/fairway warm && .venv/bin/python -m pytest",
     }
+
+
+def test_constraints_pin_every_package_the_extras_name():
+    """constraints.txt (used by the test command and the Dockerfile) pins each direct dependency of
+    every extra to one version: a dependency added to pyproject.toml without regenerating it fails."""
+    import tomllib
+
+    pins = {}
+    for line in (ROOT / "constraints.txt").read_text().splitlines():
+        if line and not line.startswith("#"):
+            name, sep, version = line.partition("==")
+            assert sep and version, line
+            pins[re.sub(r"[-_.]+", "-", name).lower()] = version
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    reqs = project["dependencies"] + [r for extra in project["optional-dependencies"].values() for r in extra]
+    for req in reqs:
+        name = re.sub(r"[-_.]+", "-", re.match(r"[A-Za-z0-9_.-]+", req).group(0)).lower()
+        if name != "fairway":
+            assert name in pins, f"{req} is not pinned in constraints.txt"
+    assert "-c constraints.txt" in (ROOT / "Dockerfile").read_text()
