@@ -11,7 +11,7 @@ import pytest
 from tests.browser.test_dashboard import ARTIFACTS, browser, new_page, serve_embedded  # noqa: F401  (fixture)
 from tests.service._api_support import service  # noqa: F401  (fixture)
 
-pytestmark = pytest.mark.timeout(300)
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(300)]
 
 
 def offline(page, api) -> list[str]:

@@ -15,7 +15,7 @@ import pytest
 from tests.browser.test_dashboard import ARTIFACTS, browser, new_page, served, sign_in  # noqa: F401  (fixtures)
 from tests.service.test_transit_api import plan
 
-pytestmark = pytest.mark.timeout(400)
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(400)]
 
 
 def test_transit_plan_from_file_to_figures_and_downloads(browser, served):

@@ -19,6 +19,8 @@ from tests.browser.test_dashboard import (ARTIFACTS, TINY_CAMPAIGN, browser, new
 from tests.conftest import ROOT
 from tests.service._service_procs import FAIRWAY, Api, Proc, free_port
 
+pytestmark = pytest.mark.slow
+
 README = (ROOT / "README.md").read_text()
 
 

@@ -17,7 +17,7 @@ import pytest
 from app.cli.service import SERVE_WORKER_NICE
 from tests.service._service_procs import FAIRWAY, Api, Proc, children, create_key, free_port, leftover_processes, service_env
 
-pytestmark = pytest.mark.timeout(180)
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(180)]
 
 
 def api_children(pid: int) -> list[int]:

@@ -32,7 +32,7 @@ from tests.service.test_campaign_api import campaign
 from tests.service.test_campaign_e2e import expected_rows, realisation_rows
 from tests.service.test_e2e import STUDY
 
-pytestmark = [pytest.mark.integration, pytest.mark.timeout(300)]
+pytestmark = [pytest.mark.slow, pytest.mark.integration, pytest.mark.timeout(300)]
 
 ANSWER_BOUND_S = 10.0
 

@@ -17,7 +17,7 @@ from app.migrate import upgrade
 from tests.hardening._servers import postgres  # noqa: F401  (fixture)
 from tests.service._api_support import assert_problem, make_service, study
 
-pytestmark = pytest.mark.integration
+pytestmark = [pytest.mark.slow, pytest.mark.integration]
 
 OUTAGE_S = float(os.environ.get("FAIRWAY_TEST_OUTAGE_S", "5"))
 ANSWER_BOUND_S = 5.0

@@ -13,6 +13,8 @@ import pytest
 from solvers.errors import InputError
 from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
 
+pytestmark = pytest.mark.slow
+
 BOUND_S = 5.0  # generous on a shared 2-core CI machine; each case takes milliseconds
 
 

@@ -15,6 +15,8 @@ from app.settings import Settings
 from tests.conftest import require
 from tests.service._api_support import service  # noqa: F401  (fixture)
 
+pytestmark = pytest.mark.slow
+
 
 @contextlib.contextmanager
 def client(service, **limits):  # noqa: F811

@@ -30,6 +30,8 @@ from schemathesis.engine import Status, events
 
 from app.problems import MEDIA_TYPE
 
+pytestmark = pytest.mark.slow
+
 MAX_EXAMPLES = int(os.environ.get("FAIRWAY_FUZZ_MAX_EXAMPLES", "60"))  # per operation; raise for a long run
 MAX_STEPS = 10
 SEED = 20261214

@@ -36,6 +36,8 @@ from solvers.stats.intervals import clopper_pearson
 from solvers.waves.realisation import realise
 from solvers.waves.spectra import ITTCSpectrum, JonswapSpectrum, spectral_moments
 
+pytestmark = pytest.mark.slow
+
 FAST = settings(max_examples=80, deadline=2000, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.too_slow])
 SLOW = settings(max_examples=30, deadline=15000, derandomize=True, database=None,

@@ -22,6 +22,8 @@ from app.cli.service import MIN_FREE_BYTES, check_home
 from tests.service._api_support import _template_db, assert_problem, make_service, study
 from tests.service._service_procs import FAIRWAY, free_port, service_env
 
+pytestmark = pytest.mark.slow
+
 
 def _can_mount(tmp_path: Path) -> bool:
     d = tmp_path / "probe-mount"

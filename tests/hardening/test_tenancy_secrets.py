@@ -16,6 +16,8 @@ from tests.service._api_support import assert_problem, service, study  # noqa: F
 
 from tests.hardening.test_solver_properties import MEGA_JUMBO
 
+pytestmark = pytest.mark.slow
+
 VESSEL = dict(MEGA_JUMBO, name="alpha's ship")
 
 

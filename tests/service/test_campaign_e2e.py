@@ -27,7 +27,7 @@ from tests.service.test_campaign_api import campaign
 
 PATH = "/v1/seakeeping-campaigns"
 
-pytestmark = pytest.mark.timeout(300)
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(300)]
 
 
 def submit(api: Api, org: str, body: dict) -> str:

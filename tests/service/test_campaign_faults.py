@@ -22,7 +22,7 @@ from tests.service._service_procs import TERMINAL, Api, Proc, backend_env, creat
 from tests.service.test_campaign_api import campaign
 from tests.service.test_campaign_e2e import expected_rows, realisation_rows, submit, get, wait
 
-pytestmark = pytest.mark.timeout(300)
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(300)]
 
 
 REFERENCE = """

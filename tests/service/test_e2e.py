@@ -36,7 +36,7 @@ STUDY = {
 #: Long enough (medium mesh, 6 offsets) to be cancelled while it runs.
 LONG_STUDY = {**STUDY, "offsets_m": [0.0, 0.4, 0.8, 1.2, 1.6, 2.0], "mesh": "medium"}
 
-pytestmark = pytest.mark.timeout(300)
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(300)]
 
 
 def check_study(job: dict, study: dict) -> None:

@@ -22,7 +22,7 @@ from tests.service._service_procs import (
 )
 from tests.service.test_e2e import STUDY, check_study
 
-pytestmark = [pytest.mark.integration, pytest.mark.timeout(300)]
+pytestmark = [pytest.mark.slow, pytest.mark.integration, pytest.mark.timeout(300)]
 
 
 def test_postgres_redis_api_and_separate_worker(tmp_path, hull_data_dir):

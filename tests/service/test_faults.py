@@ -35,7 +35,7 @@ STUDY = {
     "mesh": "coarse",
 }
 
-pytestmark = pytest.mark.timeout(300)
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(300)]
 
 
 @pytest.mark.parametrize("backend", ["embedded", pytest.param("postgres-redis", marks=pytest.mark.integration)])

@@ -14,7 +14,7 @@ import pytest
 
 from tests.service._service_procs import FAIRWAY, Proc, children, free_port, leftover_processes, service_env
 
-pytestmark = pytest.mark.timeout(240)
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(240)]
 
 
 def status(env) -> tuple[int, str]:
