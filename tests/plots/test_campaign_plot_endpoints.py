@@ -10,6 +10,8 @@ from app.models import CampaignCell, CampaignRealisation, Job, PlotDatum, utcnow
 from tests.plots._campaign import BODY, WET_CELL, tiny_campaign
 from tests.service._api_support import assert_problem, service  # noqa: F401  (fixture)
 
+pytestmark = pytest.mark.slow
+
 PATH = "/v1/seakeeping-campaigns"
 FIGURES = ("cells/{cell}/plots/time-history", "cells/{cell}/plots/weibull", "plots/table1", "plots/polar")
 

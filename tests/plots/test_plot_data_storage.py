@@ -4,11 +4,14 @@ cell's downsampled time history, without changing the engine's record."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from sqlalchemy import select
 
 from app.models import CampaignRealisation, Job, PlotDatum
 from app.plots.squat import pressure_data
 from tests.service.test_campaign_workers import db, running_campaign, task  # noqa: F401  (fixture)
+
+pytestmark = pytest.mark.slow
 
 
 def plot_rows(db, job_id) -> dict[str, dict]:

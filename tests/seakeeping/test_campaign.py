@@ -12,6 +12,8 @@ import pytest
 from solvers.errors import InputError, LimitError
 from solvers.seakeeping.campaign import MAX_SIMULATED_S, load_campaign, run_campaign_realisation
 
+pytestmark = pytest.mark.slow
+
 ROOT = Path(__file__).resolve().parents[2]
 
 BASE = {

@@ -21,6 +21,8 @@ from solvers.seakeeping.hydrodb import publish_npz
 from solvers.seakeeping.model import build_model
 from solvers.seakeeping.radiation import era_fit, fit_radiation
 
+pytestmark = pytest.mark.slow
+
 ROOT = Path(__file__).resolve().parents[2]
 BUILD = {"kg_m": 2.24, "speed_m_s": 3.0, "hull_panels": 600, "wetted_panels": 200, "headings_rad": [math.pi / 2]}
 SEA = {"hs_m": 3.0, "tz_s": 6.0, "heading_rad": math.pi / 2, "duration_s": 90.0, "seed": 7, "dt_s": 0.1}
