@@ -1,10 +1,14 @@
 """Squat solver performance, with ratios measured in the same run.
 
-    OMP_NUM_THREADS=1 python benchmarks/squat.py [--mesh coarse|medium|fine] [--skip-capytaine]
+    python benchmarks/squat.py [--mesh coarse|medium|fine] [--skip-capytaine]
 
-1. The seed study (MEGA JUMBO, canal 600 m x 19.65 m, offsets 0/75/150/225 m)
-   against one dense LU factorisation of a matrix with the same unknowns
-   (target: study within 4x one LU); and the solver part with and without
+1. The seed study (MEGA JUMBO, canal 600 m x 19.65 m, offsets 0/75/150/225 m,
+   warm) against one dense LU factorisation of a matrix with the same
+   unknowns (target: study within 4x one LU, goal 2x), at two thread
+   settings in the same process, side by side: the machine's default
+   (numba's and BLAS's thread counts as found) and one thread (BLAS limited
+   by threadpoolctl, numba by ``numba.set_num_threads``); and, at the
+   default threads, the solver part with and without
    the shortcuts (starboard rows mirrored and the symmetric/antisymmetric
    split, far own-block columns as log modes alone, wall images in low rank
    plus sparse evanescent pairs), forces compared.
@@ -19,10 +23,15 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import scipy.linalg as sl
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the solvers of this tree, not an installed copy
 
 
 def best_time(f, repeat=3):
@@ -49,21 +58,45 @@ def main(argv=None) -> int:
     from solvers.hull.vessel import load_vessel
     from solvers.squat import added_mass, run_squat_study
 
+    import numba
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    from solvers.squat.double_body import offset_threads
+
     canal = {"width_m": 600.0, "depth_m": 19.65}
     offsets = [0.0, 75.0, 150.0, 225.0]
     run_squat_study("mega-jumbo", canal, [0.0], gm_m=5.0, mesh="coarse")  # JIT warm-up (cached)
-    t_study, study = best_time(lambda: run_squat_study("mega-jumbo", canal, offsets, gm_m=5.0, mesh=args.mesh), 2)
-    n = study["n_unknowns"]
-    rng = np.random.default_rng(0)
-    a = rng.standard_normal((n, n)) + n * np.eye(n)
-    t_lu, _ = best_time(lambda: sl.lu_factor(a), 3)
-    tim = study["timings_s"]
-    solver_s = tim.get("assemble_own", 0) + tim.get("assemble_walls", 0) + tim.get("solve", 0)
-    out = {
-        "mesh": args.mesh, "n_unknowns": n, "study_total_s": t_study, "study_solver_s": solver_s,
-        "timings_s": tim, "dense_lu_s": t_lu, "study_over_lu": t_study / t_lu, "solver_over_lu": solver_s / t_lu,
-        "sinkage_mm": [r["sinkage_m"] * 1e3 for r in study["results"]],
-    }
+    default_threads = {"numba": numba.get_num_threads(),
+                       "blas": max((p["num_threads"] for p in threadpool_info() if p["user_api"] == "blas"), default=1)}
+
+    import solvers.squat.double_body as double_body
+
+    def study_and_lu(threads: int | None, offsets_serial: bool = False) -> dict:
+        """Warm study and one LU of its size at ``threads`` (None: the defaults); ``offsets_serial``:
+        the offsets one after another (as before they were taken on several threads)."""
+        double_body.offset_threads = (lambda n: 1) if offsets_serial else offset_threads
+        numba.set_num_threads(default_threads["numba"] if threads is None else threads)
+        with threadpool_limits(threads):
+            t_study, study = best_time(lambda: run_squat_study("mega-jumbo", canal, offsets, gm_m=5.0,
+                                                               mesh=args.mesh), 3)
+            n = study["n_unknowns"]
+            a = np.random.default_rng(0).standard_normal((n, n)) + n * np.eye(n)
+            t_lu, _ = best_time(lambda: sl.lu_factor(a), 5)
+        numba.set_num_threads(default_threads["numba"])
+        double_body.offset_threads = offset_threads
+        tim = study["timings_s"]
+        solver_s = tim.get("assemble_own", 0) + tim.get("assemble_walls", 0) + tim.get("solve", 0)
+        return {"threads": threads or default_threads, "n_unknowns": n, "study_total_s": t_study,
+                "study_solver_s": solver_s, "timings_s": tim, "gmres_iterations": study["solver_stats"].get(
+                    "gmres_iterations", 0), "dense_lu_s": t_lu, "study_over_lu": t_study / t_lu,
+                "solver_over_lu": solver_s / t_lu, "sinkage_mm": [r["sinkage_m"] * 1e3 for r in study["results"]]}
+
+    settings = {"default": study_and_lu(None), "one_thread": study_and_lu(1),
+                "default_offsets_serial": study_and_lu(None, offsets_serial=True)}
+    n = settings["default"]["n_unknowns"]
+    out = {"mesh": args.mesh, "n_unknowns": n, "load_average": list(os.getloadavg()), "settings": settings,
+           "same_sinkage_both_settings": all(r["sinkage_mm"] == settings["default"]["sinkage_mm"]
+                                             for r in settings.values())}
     # the assembly shortcuts against the previous path, same mesh, same run
     from solvers.squat import DoubleBodySolver, RectangularCanal
 
@@ -99,13 +132,23 @@ def main(argv=None) -> int:
     if args.json:
         print(json.dumps(out))
         return 0
-    print(f"mesh {args.mesh}: {n} unknowns")
-    print(f"  seed study (4 offsets): {t_study:.3f} s total, solver {solver_s:.3f} s "
-          f"(assemble own {tim.get('assemble_own', 0):.3f}, walls {tim.get('assemble_walls', 0):.3f}, "
-          f"solves {tim.get('solve', 0):.3f}, GMRES iterations {study['solver_stats'].get('gmres_iterations', 0)})")
-    print(f"  one dense LU of {n}: {t_lu:.3f} s -> study/LU = {t_study / t_lu:.1f} (target <= 4), "
-          f"solver/LU = {solver_s / t_lu:.1f}")
-    print(f"  sinkage at 1 m/s [mm]: {', '.join(f'{s:.2f}' for s in out['sinkage_mm'])}")
+    la = out["load_average"]
+    print(f"mesh {args.mesh}: {n} unknowns; load average {la[0]:.2f} {la[1]:.2f} {la[2]:.2f}")
+    for name, r in settings.items():
+        thr = r["threads"]
+        if name == "one_thread":
+            label = "one thread (numba 1, BLAS 1)"
+        else:
+            label = f"default threads (numba {thr['numba']}, BLAS {thr['blas']})"
+            label += ", offsets one after another" if name == "default_offsets_serial" else ", offsets on threads"
+        tim = r["timings_s"]
+        print(f"  {label}: seed study (4 offsets, warm) {r['study_total_s']:.3f} s, solver {r['study_solver_s']:.3f} s "
+              f"(summed over threads: assemble own {tim.get('assemble_own', 0):.3f}, walls {tim.get('assemble_walls', 0):.3f}, "
+              f"LU {tim.get('lu', 0):.3f}, solves {tim.get('solve', 0):.3f}, GMRES iterations {r['gmres_iterations']}); "
+              f"one dense LU of {n}: {r['dense_lu_s']:.3f} s -> study/LU = {r['study_over_lu']:.1f} "
+              f"(target <= 4, goal 2), solver/LU = {r['solver_over_lu']:.1f}")
+    print(f"  sinkage at 1 m/s [mm]: {', '.join(f'{s:.2f}' for s in settings['default']['sinkage_mm'])} "
+          f"({'the same' if out['same_sinkage_both_settings'] else 'DIFFERENT'} at every setting)")
     print(f"  solver, 4 offsets: plain assembly (all rows, five point images on far columns, full wall blocks) "
           f"{t_prev:.3f} s, with the shortcuts {t_fast:.3f} s -> {t_prev / t_fast:.2f}x; forces differ by "
           f"{out['fast_path_max_relative_force_difference']:.1e} (relative)")

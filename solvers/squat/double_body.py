@@ -37,9 +37,12 @@ per matrix).
 from __future__ import annotations
 
 import math
+import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
+import numba
 from numba import njit, prange
 from scipy.spatial import cKDTree
 
@@ -50,7 +53,7 @@ from .green import (RHO_MODAL, column_table, green_params, near_image_maps, own_
                     own_family_table_s, remainder_w, wall_family_far_s)
 from .far_walls import aca as _aca, far_wall_blocks, periodic_wall_low_rank
 from .kernels import _G0, _G1, MID_RATIO, bilinear_gauss_node, panel_arrays, panel_centers, panel_sd_q
-from .mirror import DenseOwnBlock, MirrorSymmetricOwnBlock
+from .mirror import LAPACK_LOCK, DenseOwnBlock, MirrorSymmetricOwnBlock
 
 MAX_PANELS = 8000
 FAR_RATIO = 5.0
@@ -642,6 +645,7 @@ class DoubleBodySolver:
         self.canal = canal
         self.far_ratio = float(far_ratio)
         self.timings_s: dict[str, float] = {}
+        self._timing_lock = threading.Lock()  # offsets may be solved on several threads (solve_offsets)
         self._arrays = panel_arrays(self.mesh)
         kind, h, W, c_h, c_w = green_params(canal.depth_m, canal.width_m)
         if self.unbounded:
@@ -659,6 +663,10 @@ class DoubleBodySolver:
         # far columns of the own block: the log modes alone, not five point images added and subtracted again
         self.use_far_log_modes = True
         self._mirror = False  # not yet looked for
+
+    def _add_timing(self, key: str, value: float) -> None:
+        with self._timing_lock:
+            self.timings_s[key] = self.timings_s.get(key, 0) + value
 
     @property
     def n_panels(self) -> int:
@@ -795,7 +803,7 @@ class DoubleBodySolver:
                 out = self._wall_low_rank(offset_m)
         if out is None:
             out = self._assemble_part(walls if near else walls[:0], 2, offset_m, False, near)
-        self.timings_s["assemble_walls"] = self.timings_s.get("assemble_walls", 0.0) + time.perf_counter() - t
+        self._add_timing("assemble_walls", time.perf_counter() - t)
         return out
 
     def _far_walls(self, offset_m: float):
@@ -806,7 +814,8 @@ class DoubleBodySolver:
         out = far_wall_blocks(C, N, A, h, W, float(offset_m), c_h, self._delta, LOW_RANK_TOL,
                               max(8, n // LOW_RANK_FRACTION))
         if out is not None:
-            self.timings_s["wall_rank"] = max(self.timings_s.get("wall_rank", 0), max(o.rank for o in out))
+            with self._timing_lock:
+                self.timings_s["wall_rank"] = max(self.timings_s.get("wall_rank", 0), max(o.rank for o in out))
         return out
 
     def _block(self, rows: np.ndarray, cols: np.ndarray, offset_m: float, which: int) -> np.ndarray:
@@ -838,12 +847,15 @@ class DoubleBodySolver:
             if lr is None:
                 return None
             out.append(lr)
-        self.timings_s["wall_rank"] = max(self.timings_s.get("wall_rank", 0), max(o.rank for o in out))
+        with self._timing_lock:
+            self.timings_s["wall_rank"] = max(self.timings_s.get("wall_rank", 0), max(o.rank for o in out))
         return tuple(out)
 
     def gradient(self) -> SurfaceGradient:
         if self._grad is None:
-            self._grad = SurfaceGradient(self.mesh, mirror_z=not self.unbounded, centers=self._arrays[2])
+            with LAPACK_LOCK:  # built once, and its fits call LAPACK (see mirror.LAPACK_LOCK)
+                if self._grad is None:
+                    self._grad = SurfaceGradient(self.mesh, mirror_z=not self.unbounded, centers=self._arrays[2])
         return self._grad
 
     def solve_potential(self, sigma: np.ndarray, offset_m: float = 0.0) -> np.ndarray:
@@ -862,7 +874,7 @@ class DoubleBodySolver:
             # in a few iterations; dense solve if it does not
             Sw, Dw = wall
             phi = self._gmres(own, Dw, own.rhs(sigma) + Sw @ sigma)
-        self.timings_s["solve"] = self.timings_s.get("solve", 0.0) + time.perf_counter() - t
+        self._add_timing("solve", time.perf_counter() - t)
         return phi
 
     def _gmres(self, own, Dw, rhs, rtol: float = 1e-10, max_iter: int = 60):
@@ -888,7 +900,7 @@ class DoubleBodySolver:
             y, *_ = np.linalg.lstsq(H[: k + 2, : k + 1], e1, rcond=None)
             res = np.linalg.norm(H[: k + 2, : k + 1] @ y - e1)
             if res <= rtol * beta or H[k + 1, k] <= 1e-14 * beta:
-                self.timings_s["gmres_iterations"] = self.timings_s.get("gmres_iterations", 0) + k + 1
+                self._add_timing("gmres_iterations", k + 1)
                 return own.solve(V[: k + 1].T @ y)
             V[k + 1] = w / H[k + 1, k]
         return np.linalg.solve(own.full()[1] + (Dw.dense() if hasattr(Dw, "dense") else Dw), rhs)
@@ -903,6 +915,43 @@ class DoubleBodySolver:
         g = self.gradient().apply(phi)
         vt = onset - (n @ onset)[:, None] * n
         return FlowSolution(self.mesh, U, phi, vt + g, self._arrays[2])
+
+    def solve_offsets(self, offsets_m, speed_m_s: float = 1.0, threads: int | None = None):
+        """:meth:`solve` at each offset (m), yielded in order. The offsets are
+        independent once the own block is factorised: their wall blocks
+        (cross approximation: serial loops in nogil kernels) and GMRES solves
+        run on ``threads`` Python threads (default :func:`offset_threads`),
+        the gradient operator beside the first wall blocks. Same numbers as
+        :meth:`solve` one offset after another."""
+        offsets = [float(y) for y in offsets_m]
+        own = self.own_block()  # its parallel assembly also starts numba's threading layer
+        threads = offset_threads(len(offsets)) if threads is None else max(1, min(int(threads), len(offsets)))
+        if threads <= 1:
+            for y in offsets:
+                yield self.solve(y, speed_m_s)
+            return
+        self.mirror_map  # cached before the threads read it
+        if not own.factorised:
+            t = time.perf_counter()
+            own.factorise()
+            self.timings_s["lu"] = time.perf_counter() - t
+        with ThreadPoolExecutor(threads) as pool:
+            pool.submit(self.gradient)  # first: beside the first offsets' wall blocks
+            yield from pool.map(lambda y: self.solve(y, speed_m_s), offsets)
+
+
+def offset_threads(n_offsets: int) -> int:
+    """Threads over the offsets of a study: numba's thread count (NUMBA_NUM_THREADS,
+    the machine's cores by default), at most one per offset; 1 unless numba's
+    threading layer lets several Python threads launch parallel kernels at
+    once (omp or tbb; the workqueue layer does not)."""
+    try:
+        layer = numba.threading_layer()
+    except ValueError:  # no parallel kernel run yet: layer unknown
+        return 1
+    if layer not in ("omp", "tbb"):
+        return 1
+    return max(1, min(numba.get_num_threads(), n_offsets))
 
 
 def added_mass(mesh: Mesh, rho_kg_m3: float = RHO_SEA_WATER_KG_M3, unbounded: bool = False) -> np.ndarray:

@@ -19,8 +19,15 @@ solve reads half the factors. Exact: the same equations, up to round-off.
 """
 from __future__ import annotations
 
+import threading
+
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
+
+#: Held around scipy's LAPACK calls (and numba's, which go to the same library):
+#: two threads in scipy's bundled OpenBLAS at once (getrs, scipy 1.17.1 with
+#: OpenBLAS 0.3.30) corrupt the heap. numpy's own OpenBLAS (0.3.31) is safe.
+LAPACK_LOCK = threading.RLock()
 
 
 class MirrorSymmetricOwnBlock:
@@ -87,8 +94,9 @@ class MirrorSymmetricOwnBlock:
         ms[n_p:, :n_p] = dz[:, p] + dz[:, mp]
         ms[n_p:, n_p:] = dz[:, z]
         ma = direct - mirrored
-        self._lu_s = lu_factor(ms, overwrite_a=True, check_finite=False)
-        self._lu_a = lu_factor(ma, overwrite_a=True, check_finite=False) if n_p else None
+        with LAPACK_LOCK:
+            self._lu_s = lu_factor(ms, overwrite_a=True, check_finite=False)
+            self._lu_a = lu_factor(ma, overwrite_a=True, check_finite=False) if n_p else None
 
     def rhs(self, sigma: np.ndarray) -> np.ndarray:
         """S0 @ sigma (sigma of shape (n,) or (n, k))."""
@@ -105,11 +113,14 @@ class MirrorSymmetricOwnBlock:
         p, mp, z = self._p, self._mp, self._z
         n_p = len(p)
         vs = np.concatenate([0.5 * (v[p] + v[mp]), v[z]])
-        xs = lu_solve(self._lu_s, vs, check_finite=False)
+        with LAPACK_LOCK:
+            xs = lu_solve(self._lu_s, vs, check_finite=False)
         x = np.empty(v.shape)
         x[z] = xs[n_p:]
         if n_p:
-            xa = lu_solve(self._lu_a, 0.5 * (v[p] - v[mp]), check_finite=False)
+            va = 0.5 * (v[p] - v[mp])
+            with LAPACK_LOCK:
+                xa = lu_solve(self._lu_a, va, check_finite=False)
             x[p] = xs[:n_p] + xa
             x[mp] = xs[:n_p] - xa
         return x
@@ -150,14 +161,16 @@ class DenseOwnBlock:
 
     def factorise(self) -> None:
         if self._lu is None:
-            self._lu = lu_factor(self.D, check_finite=False)
+            with LAPACK_LOCK:
+                self._lu = lu_factor(self.D, check_finite=False)
 
     def rhs(self, sigma: np.ndarray) -> np.ndarray:
         return self.S @ np.asarray(sigma)
 
     def solve(self, v: np.ndarray) -> np.ndarray:
         self.factorise()
-        return lu_solve(self._lu, np.asarray(v), check_finite=False)
+        with LAPACK_LOCK:
+            return lu_solve(self._lu, np.asarray(v), check_finite=False)
 
     def full(self) -> tuple[np.ndarray, np.ndarray]:
         return self.S, self.D

@@ -217,9 +217,9 @@ def _double_body_study(v, canal, offsets, ship, speed, speeds, required_ukc_m, m
     t = time.perf_counter()
     wet = panel_wetted_hull(v.hull.mesh, v.draft_m, n_panels=MESH_DENSITIES[mesh])
     timings = {"panelling": time.perf_counter() - t}
-    if isinstance(canal, RectangularCanal):
-        from .double_body import DoubleBodySolver
+    from .double_body import DoubleBodySolver
 
+    if isinstance(canal, RectangularCanal):
         solver = DoubleBodySolver(wet, canal)
         description = "double-body Morino, canal by image Green function (hull panelled only)"
         depth_fr = canal.depth_m
@@ -236,8 +236,11 @@ def _double_body_study(v, canal, offsets, ship, speed, speeds, required_ukc_m, m
     check_below_limit(speeds, critical, limit)
     results = []
     panels = []
-    for k, y in enumerate(offsets):
-        sol = solver.solve(offset_m=y, speed_m_s=1.0)
+    if isinstance(solver, DoubleBodySolver):  # the offsets on several threads (solve_offsets)
+        solutions = solver.solve_offsets(offsets, 1.0)
+    else:
+        solutions = (solver.solve(offset_m=y, speed_m_s=1.0) for y in offsets)
+    for k, (y, sol) in enumerate(zip(offsets, solutions)):
         f = sol.forces(rho_kg_m3)
         bed = _bed_depth(canal, y, ship.beam_m)
         r = squat_from_forces(f, ship, depth_fr, y, speed, rho_kg_m3, g_m_s2, required_ukc_m, bed,
