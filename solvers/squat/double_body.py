@@ -40,6 +40,7 @@ import math
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
+from typing import NamedTuple
 
 import numpy as np
 import numba
@@ -49,10 +50,10 @@ from scipy.spatial import cKDTree
 from ..constants import RHO_SEA_WATER_KG_M3
 from ..errors import InputError, LimitError
 from ..hull.mesh import Mesh
-from .green import (RHO_MODAL, column_table, green_params, near_image_maps, own_family_far_s, own_family_log_s,
+from .green import (RHO_MODAL, GreenKind, column_table, green_params, near_image_maps, own_family_far_s, own_family_log_s,
                     own_family_table_s, remainder_w, wall_family_far_s)
 from .far_walls import aca as _aca, far_wall_blocks, periodic_wall_low_rank
-from .kernels import _G0, _G1, MID_RATIO, bilinear_gauss_node, panel_arrays, panel_centers, panel_sd_q
+from .kernels import MID_RATIO, gauss_nodes, gauss_sd_nodes, panel_arrays, panel_centers, panel_sd_q
 from .mirror import LAPACK_LOCK, DenseOwnBlock, MirrorSymmetricOwnBlock
 
 MAX_PANELS = 8000
@@ -64,34 +65,68 @@ LOW_RANK_TOL = 1e-9  # relative Frobenius tolerance of the far-wall cross approx
 LOW_RANK_FRACTION = 10
 
 
+class PanelSet(NamedTuple):
+    """Source panels as the assembly kernels take them: the arrays of
+    :func:`~solvers.squat.kernels.panel_arrays` (corners, triangle flags,
+    centroids, normals, areas m^2, sizes m) and their 2 x 2 Gauss nodes
+    (:func:`~solvers.squat.kernels.gauss_nodes`)."""
+    P: np.ndarray
+    tri: np.ndarray
+    C: np.ndarray
+    N: np.ndarray
+    A: np.ndarray
+    SZ: np.ndarray
+    GQ: np.ndarray
+
+
+def panel_set(P, tri, C, N, A, SZ) -> PanelSet:
+    return PanelSet(P, tri, C, N, A, SZ, gauss_nodes(P, N, A))
+
+
+class GreenShare(NamedTuple):
+    """The share of the Green function an assembly sums: ``kind`` a
+    :class:`~solvers.squat.green.GreenKind` (int), depth ``h`` and width
+    ``W`` (m, 0 if infinite), offset ``y0`` (m), regularisation constants
+    ``c_h``, ``c_w``; ``part`` 0 none of the remainder, 1 the
+    offset-independent share, 2 the offset-dependent one; ``delta`` (m) the
+    central-difference step of the remainder's normal derivative;
+    ``wall_near`` the wall images integrated over the panels; ``tab``,
+    ``zmin`` the tabulated direct column (:func:`~solvers.squat.green.column_table`)
+    or a (1, 1, 1, 3) placeholder; ``skip_far_images`` far own-family columns
+    as their log modes alone."""
+    kind: int
+    h: float
+    W: float
+    y0: float
+    c_h: float
+    c_w: float
+    part: int
+    delta: float
+    wall_near: bool
+    tab: np.ndarray
+    zmin: float
+    skip_far_images: bool
+
+
 @njit(cache=True, nogil=True, inline="always")
-def _pair(x0, x1, x2, j, sid, P, tri, C, N, A, SZ, GQ, maps, far_ratio,
-          kind, h, W, y0, c_h, c_w, part, delta, wall_near, tab, zmin, wk, skip_far_images):
-    """(S, D) of source panel j at field point (x0, x1, x2), all images and
-    the Green-function remainder share ``part``; 1/(4 pi) included. ``sid``:
-    the panel the field point is the centroid of, for the self term of the
-    first map (the identity), or -1; ``GQ`` the panels' Gauss nodes
-    (:func:`_gauss_nodes`); ``wk`` (8, 3) scratch. At most 30 arguments: CPython passes
-    more as a tuple, which numba cannot inline. Scalars are read from the panel arrays directly: an array view
-    per pair (C[j], P[j]) costs more than the point-source formula itself,
-    so views are made only for the few panels integrated exactly."""
-    inv4pi = 1.0 / (4.0 * math.pi)
-    c0, c1, c2 = C[j, 0], C[j, 1], C[j, 2]
-    n0, n1, n2 = N[j, 0], N[j, 1], N[j, 2]
-    far2 = (far_ratio * SZ[j]) ** 2
-    if part == 1 and (kind == 1 or kind == 3) and skip_far_images:
-        # column beyond RHO_MODAL h and every near image beyond far_ratio panel
-        # sizes: the near images would be point sources that own_family_far
-        # subtracts again, so the log mode(s) alone are the same sum
-        ex = x0 - c0
-        ey = x1 - c1
-        if ex * ex + ey * ey > far2:
-            r0, dr, ok = own_family_log_s(x0, x1, c0, c1, n0, n1, kind, h, W)
-            if ok:
-                return A[j] * r0 * inv4pi, A[j] * dr * inv4pi
+def _own_family(g):
+    """True when the share is the offset-independent part of a finite-depth Green function."""
+    return g.part == 1 and (g.kind == GreenKind.DEPTH or g.kind == GreenKind.CANAL)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _images_sd(x0, x1, x2, j, sid, pan, maps, far_ratio, wk):
+    """Sum over the image maps of panel j's (S, D) at the mapped field point
+    (no 1/(4 pi)): point source and dipole beyond ``far_ratio`` sizes, the
+    Gauss nodes between MID_RATIO and far_ratio, the exact panel integrals
+    nearer (as :func:`~solvers.squat.kernels.panel_sd_q`); the self term of
+    the identity map (``sid == j``) is the inside solid angle."""
+    c0, c1, c2 = pan.C[j, 0], pan.C[j, 1], pan.C[j, 2]
+    n0, n1, n2 = pan.N[j, 0], pan.N[j, 1], pan.N[j, 2]
+    far2 = (far_ratio * pan.SZ[j]) ** 2
+    mid2 = (MID_RATIO * pan.SZ[j]) ** 2
     s = 0.0
     d = 0.0
-    mid2 = (MID_RATIO * SZ[j]) ** 2
     for k in range(maps.shape[0]):
         xm1 = maps[k, 0] * x1 + maps[k, 1]
         xm2 = maps[k, 2] * x2 + maps[k, 3]
@@ -99,111 +134,118 @@ def _pair(x0, x1, x2, j, sid, P, tri, C, N, A, SZ, GQ, maps, far_ratio,
         dy = xm1 - c1
         dz = xm2 - c2
         r2 = dx * dx + dy * dy + dz * dz
-        if r2 > far2:  # point source and dipole, as panel_sd_q beyond far_ratio sizes
+        if r2 > far2:
             r = math.sqrt(r2)
-            sk = A[j] / r
-            dk = A[j] * (dx * n0 + dy * n1 + dz * n2) / (r2 * r)
-        elif r2 > mid2:  # 2 x 2 Gauss points, as panel_sd_q between MID_RATIO and far_ratio sizes
-            sk = 0.0
-            dk = 0.0
-            for q in range(4):
-                ex = x0 - GQ[j, q, 0]
-                ey = xm1 - GQ[j, q, 1]
-                ez = xm2 - GQ[j, q, 2]
-                rq2 = ex * ex + ey * ey + ez * ez
-                rq = math.sqrt(rq2)
-                sk += GQ[j, q, 3] / rq
-                dk += GQ[j, q, 3] * (ex * n0 + ey * n1 + ez * n2) / (rq2 * rq)
+            sk = pan.A[j] / r
+            dk = pan.A[j] * (dx * n0 + dy * n1 + dz * n2) / (r2 * r)
+        elif r2 > mid2:
+            sk, dk = gauss_sd_nodes(x0, xm1, xm2, pan.GQ, j, n0, n1, n2)
         else:
             wk[4, 0] = x0
             wk[4, 1] = xm1
             wk[4, 2] = xm2
-            sk, dk = panel_sd_q(wk[4], P[j], tri[j], C[j], N[j], A[j], SZ[j], far_ratio, wk[0:4])
+            sk, dk = panel_sd_q(wk[4], pan.P[j], pan.tri[j], pan.C[j], pan.N[j], pan.A[j], pan.SZ[j], far_ratio,
+                                wk[0:4])
         if k == 0 and sid == j:
             dk = -2.0 * math.pi
         s += sk
         d += dk
-    if part == 1 and (kind == 1 or kind == 3):
-        r0, dr, ok = own_family_far_s(x0, x1, x2, c0, c1, c2, n0, n1, n2, kind, h, W)
-        if not ok and tab.shape[0] > 1:
-            r0, dr, ok = own_family_table_s(x0, x1, x2, c0, c1, c2, n0, n1, n2, kind, h, W, tab, zmin)
+    return s, d
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _remainder_sd(x0, x1, x2, j, pan, g, wk):
+    """The smooth remainder at panel j's centroid by
+    :func:`~solvers.squat.green.remainder_w`, and its difference across
+    +-``g.delta`` along the source normal (the caller divides by 2 delta);
+    no area, no 1/(4 pi)."""
+    c0, c1, c2 = pan.C[j, 0], pan.C[j, 1], pan.C[j, 2]
+    n0, n1, n2 = pan.N[j, 0], pan.N[j, 1], pan.N[j, 2]
+    delta = g.delta
+    wk[4, 0] = x0
+    wk[4, 1] = x1
+    wk[4, 2] = x2
+    wk[5, 0] = c0
+    wk[5, 1] = c1
+    wk[5, 2] = c2
+    wk[6, 0] = c0 + delta * n0
+    wk[6, 1] = c1 + delta * n1
+    wk[6, 2] = c2 + delta * n2
+    wk[7, 0] = c0 - delta * n0
+    wk[7, 1] = c1 - delta * n1
+    wk[7, 2] = c2 - delta * n2
+    r0 = remainder_w(wk[4], wk[5], g.kind, g.h, g.W, g.y0, g.c_h, g.c_w, g.part, g.wall_near)
+    rp = remainder_w(wk[4], wk[6], g.kind, g.h, g.W, g.y0, g.c_h, g.c_w, g.part, g.wall_near)
+    rm = remainder_w(wk[4], wk[7], g.kind, g.h, g.W, g.y0, g.c_h, g.c_w, g.part, g.wall_near)
+    return r0, rp - rm
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _pair(x0, x1, x2, j, sid, pan, maps, far_ratio, g, wk):
+    """(S, D) of source panel j at field point (x0, x1, x2): the image maps
+    (:func:`_images_sd`) plus the share ``g`` of the Green-function
+    remainder, in closed form where it is smooth and far, else by
+    :func:`_remainder_sd`; 1/(4 pi) included. ``sid``: the panel the field
+    point is the centroid of, for the self term, or -1; ``wk`` (8, 3)
+    scratch. Scalars are read from the panel arrays directly: an array view
+    per pair costs more than the point-source formula itself."""
+    inv4pi = 1.0 / (4.0 * math.pi)
+    c0, c1, c2 = pan.C[j, 0], pan.C[j, 1], pan.C[j, 2]
+    n0, n1, n2 = pan.N[j, 0], pan.N[j, 1], pan.N[j, 2]
+    aj = pan.A[j]
+    if _own_family(g) and g.skip_far_images:
+        # column beyond RHO_MODAL h and every near image beyond far_ratio panel
+        # sizes: the near images would be point sources that own_family_far
+        # subtracts again, so the log mode(s) alone are the same sum
+        ex = x0 - c0
+        ey = x1 - c1
+        if ex * ex + ey * ey > (far_ratio * pan.SZ[j]) ** 2:
+            r0, dr, ok = own_family_log_s(x0, x1, c0, c1, n0, n1, g.kind, g.h, g.W)
+            if ok:
+                return aj * r0 * inv4pi, aj * dr * inv4pi
+    s, d = _images_sd(x0, x1, x2, j, sid, pan, maps, far_ratio, wk)
+    if _own_family(g):
+        r0, dr, ok = own_family_far_s(x0, x1, x2, c0, c1, c2, n0, n1, n2, g.kind, g.h, g.W)
+        if not ok and g.tab.shape[0] > 1:
+            r0, dr, ok = own_family_table_s(x0, x1, x2, c0, c1, c2, n0, n1, n2, g.kind, g.h, g.W, g.tab, g.zmin)
         if ok:
-            return (s + A[j] * r0) * inv4pi, (d + A[j] * dr) * inv4pi
-    if part == 2 and kind == 3 and not wall_near:
-        r0, dr, ok = wall_family_far_s(x0, x1, c0, c1, n0, n1, h, W, y0)
+            return (s + aj * r0) * inv4pi, (d + aj * dr) * inv4pi
+    if g.part == 2 and g.kind == GreenKind.CANAL and not g.wall_near:
+        r0, dr, ok = wall_family_far_s(x0, x1, c0, c1, n0, n1, g.h, g.W, g.y0)
         if ok:
-            return (s + A[j] * r0) * inv4pi, (d + A[j] * dr) * inv4pi
-    if part > 0:
-        wk[4, 0] = x0
-        wk[4, 1] = x1
-        wk[4, 2] = x2
-        wk[5, 0] = c0
-        wk[5, 1] = c1
-        wk[5, 2] = c2
-        wk[6, 0] = c0 + delta * n0
-        wk[6, 1] = c1 + delta * n1
-        wk[6, 2] = c2 + delta * n2
-        wk[7, 0] = c0 - delta * n0
-        wk[7, 1] = c1 - delta * n1
-        wk[7, 2] = c2 - delta * n2
-        r0 = remainder_w(wk[4], wk[5], kind, h, W, y0, c_h, c_w, part, wall_near)
-        rp = remainder_w(wk[4], wk[6], kind, h, W, y0, c_h, c_w, part, wall_near)
-        rm = remainder_w(wk[4], wk[7], kind, h, W, y0, c_h, c_w, part, wall_near)
-        s += A[j] * r0
-        d += A[j] * (rp - rm) / (2.0 * delta)
+            return (s + aj * r0) * inv4pi, (d + aj * dr) * inv4pi
+    if g.part > 0:
+        r0, diff = _remainder_sd(x0, x1, x2, j, pan, g, wk)
+        s += aj * r0
+        d += aj * diff / (2.0 * g.delta)
     return s * inv4pi, d * inv4pi
 
 
-@njit(cache=True, nogil=True)
-def _gauss_nodes(P, N, A):
-    """(n, 4, 4): the 2 x 2 Gauss points of each bilinear panel (x, y, z)
-    and their weights scaled so that they sum to the plane area, as
-    :func:`solvers.squat.kernels._gauss_sd` uses them."""
-    n = P.shape[0]
-    out = np.empty((n, 4, 4))
-    for j in range(n):
-        p = P[j]
-        wsum = 0.0
-        for q in range(4):  # (u, v) in the order of _gauss_sd: (G0, G0), (G0, G1), (G1, G0), (G1, G1)
-            out[j, q, 0], out[j, q, 1], out[j, q, 2], out[j, q, 3] = bilinear_gauss_node(
-                p, _G0 if q < 2 else _G1, _G0 if q % 2 == 0 else _G1)
-            wsum += out[j, q, 3]
-        f = A[j] / wsum if wsum > 0 else 0.0
-        for q in range(4):
-            out[j, q, 3] *= f
-    return out
-
-
 @njit(cache=True, parallel=True, nogil=True)
-def _assemble(fx, self_idx, P, tri, C, N, A, SZ, maps, own_first, far_ratio,
-              kind, h, W, y0, c_h, c_w, part, delta, wall_near, tab, zmin, S, D, skip_far_images=True):
-    """Fill S (m) and D (-) for field points fx against every panel (see
-    module docstring); ``maps`` rows (sy, ty, sz, tz) act on the field point,
-    row 0 is the identity when ``own_first``; ``part`` selects the share of
-    the Green-function remainder (0 none). Parallel over field points."""
-    GQ = _gauss_nodes(P, N, A)
+def _assemble(fx, self_idx, pan, maps, own_first, far_ratio, g, S, D):
+    """Fill S (m) and D (-) for field points fx against the panels ``pan``
+    (:class:`PanelSet`) for the Green-function share ``g``
+    (:class:`GreenShare`); ``maps`` rows (sy, ty, sz, tz) act on the field
+    point, row 0 is the identity when ``own_first``. Parallel over field
+    points (each row summed in the same order as on one thread)."""
     for i in prange(fx.shape[0]):
         wk = np.empty((8, 3))
         x0, x1, x2 = fx[i, 0], fx[i, 1], fx[i, 2]
         sid = self_idx[i] if own_first else -1
-        for j in range(C.shape[0]):
-            S[i, j], D[i, j] = _pair(x0, x1, x2, j, sid, P, tri, C, N, A, SZ, GQ, maps, far_ratio,
-                                     kind, h, W, y0, c_h, c_w, part, delta, wall_near, tab, zmin, wk, skip_far_images)
+        for j in range(pan.C.shape[0]):
+            S[i, j], D[i, j] = _pair(x0, x1, x2, j, sid, pan, maps, far_ratio, g, wk)
 
 
 @njit(cache=True, nogil=True)
-def _assemble_serial(fx, self_idx, P, tri, C, N, A, SZ, maps, own_first, far_ratio,
-                     kind, h, W, y0, c_h, c_w, part, delta, wall_near, tab, zmin, S, D, skip_far_images=True):
+def _assemble_serial(fx, self_idx, pan, maps, own_first, far_ratio, g, S, D):
     """:func:`_assemble` on one thread: for single rows and columns (cross
     approximation), where starting the thread pool costs more than the work."""
-    GQ = _gauss_nodes(P, N, A)
     wk = np.empty((8, 3))
     for i in range(fx.shape[0]):
         x0, x1, x2 = fx[i, 0], fx[i, 1], fx[i, 2]
         sid = self_idx[i] if own_first else -1
-        for j in range(C.shape[0]):
-            S[i, j], D[i, j] = _pair(x0, x1, x2, j, sid, P, tri, C, N, A, SZ, GQ, maps, far_ratio,
-                                     kind, h, W, y0, c_h, c_w, part, delta, wall_near, tab, zmin, wk, skip_far_images)
+        for j in range(pan.C.shape[0]):
+            S[i, j], D[i, j] = _pair(x0, x1, x2, j, sid, pan, maps, far_ratio, g, wk)
 
 
 def _mirror_symmetric(maps: np.ndarray) -> bool:
@@ -649,7 +691,7 @@ class DoubleBodySolver:
         self._arrays = panel_arrays(self.mesh)
         kind, h, W, c_h, c_w = green_params(canal.depth_m, canal.width_m)
         if self.unbounded:
-            kind = 0
+            kind = GreenKind.OPEN
         self._gp = (kind, h, W, c_h, c_w)
         scales = [s for s in (h, W) if s > 0]
         self._delta = 1e-4 * min(scales) if scales else 1.0
@@ -663,6 +705,7 @@ class DoubleBodySolver:
         # far columns of the own block: the log modes alone, not five point images added and subtracted again
         self.use_far_log_modes = True
         self._mirror = False  # not yet looked for
+        self._panel_set = None
 
     def _add_timing(self, key: str, value: float) -> None:
         with self._timing_lock:
@@ -692,24 +735,40 @@ class DoubleBodySolver:
         (the same integrals, up to round-off); the symmetric block keeps only
         those rows and solves by symmetric and antisymmetric halves."""
         n = self.n_panels
-        P, tri, C, N, A, SZ = self._arrays
-        kind0, h, W, c_h, c_w = self._gp
-        kind = kind0 if kind is None else kind
+        C = self._arrays[2]
+        kind = self._gp[0] if kind is None else kind
         maps = np.ascontiguousarray(maps, dtype=float).reshape(-1, 4)
-        tab, zmin = self._table(part)
         mirror = self.mirror_map if (self.use_symmetry and _mirror_symmetric(maps)
-                                     and (kind == 0 or part == 1 or offset_m == 0.0)) else None
+                                     and (kind == GreenKind.OPEN or part == 1 or offset_m == 0.0)) else None
         rows = np.arange(n) if mirror is None else np.nonzero(C[:, 1] >= C[mirror, 1])[0]
         if mirror is not None and not MirrorSymmetricOwnBlock.applies(rows, mirror):
             mirror, rows = None, np.arange(n)
         S = np.empty((len(rows), n))
         D = np.empty((len(rows), n))
-        _assemble(np.ascontiguousarray(C[rows]), rows, P, tri, C, N, A, SZ, maps, own_first, self.far_ratio,
-                  kind, h, W, float(offset_m), c_h, c_w, part if kind > 0 else 0, self._delta, bool(wall_near),
-                  tab, zmin, S, D, self.use_far_log_modes)
+        _assemble(np.ascontiguousarray(C[rows]), rows, self._panels(), maps, own_first, self.far_ratio,
+                  self.green_share(part, offset_m, wall_near, kind), S, D)
         if mirror is None:
             return DenseOwnBlock(S, D)
         return MirrorSymmetricOwnBlock(rows, mirror, S, D)
+
+    def _panels(self) -> PanelSet:
+        """The hull's panels with their Gauss nodes, built once."""
+        if self._panel_set is None:
+            self._panel_set = panel_set(*self._arrays)
+        return self._panel_set
+
+    def green_share(self, part: int, offset_m: float, wall_near: bool = True, kind: int | None = None,
+                    table: bool = True) -> GreenShare:
+        """The :class:`GreenShare` of this canal for one share ``part`` of the
+        remainder (0 none) at ``offset_m``; ``kind`` overrides the canal's
+        (:class:`~solvers.squat.green.GreenKind`); ``table`` False: no
+        tabulated column."""
+        kind0, h, W, c_h, c_w = self._gp
+        kind = kind0 if kind is None else kind
+        tab, zmin = self._table(part) if table else (np.zeros((1, 1, 1, 3)), 0.0)
+        return GreenShare(int(kind), float(h), float(W), float(offset_m), float(c_h), float(c_w),
+                          int(part) if kind > 0 else 0, float(self._delta), bool(wall_near), tab, float(zmin),
+                          bool(self.use_far_log_modes))
 
     @property
     def mirror_map(self) -> np.ndarray | None:
@@ -730,7 +789,7 @@ class DoubleBodySolver:
         """Tabulated direct column for the offset-independent remainder
         (finite depth), or an empty placeholder."""
         kind, h, W, c_h, c_w = self._gp
-        if part != 1 or kind not in (1, 3) or not self.use_table:
+        if part != 1 or kind not in (GreenKind.DEPTH, GreenKind.CANAL) or not self.use_table:
             return np.zeros((1, 1, 1, 3)), 0.0
         zmin = float(self._arrays[2][:, 2].min()) * (1.0 + 1e-9) - 1e-9
         key = (h, round(zmin, 9))
@@ -764,9 +823,9 @@ class DoubleBodySolver:
             t = time.perf_counter()
             own, _ = near_image_maps(self.canal.depth_m, self.canal.width_m, 0.0, self.unbounded)
             kind, h, W = self._gp[:3]
-            part = 1 if kind in (1, 3) else 0
+            part = 1 if kind in (GreenKind.DEPTH, GreenKind.CANAL) else 0
             periodic = None
-            if kind == 3 and self.use_low_rank:
+            if kind == GreenKind.CANAL and self.use_low_rank:
                 # the wall-period columns of the direct family are far and
                 # smooth: the direct column as in an infinitely wide canal,
                 # plus that periodic part in low rank
@@ -776,7 +835,7 @@ class DoubleBodySolver:
             if periodic is None:
                 self._own = self._assemble_block(own, part, 0.0, True)
             else:
-                self._own = self._assemble_block(own, part, 0.0, True, kind=1)
+                self._own = self._assemble_block(own, part, 0.0, True, kind=GreenKind.DEPTH)
                 self._own.add_low_rank(*periodic)
             self.timings_s["assemble_own"] = time.perf_counter() - t
         return self._own
@@ -794,7 +853,7 @@ class DoubleBodySolver:
         t = time.perf_counter()
         out = None
         if not near and self.use_low_rank:
-            if self._gp[0] == 3:
+            if self._gp[0] == GreenKind.CANAL:
                 # far walls: log modes by cross approximation, the evanescent
                 # modes of the nearest wall-image columns as a sparse part
                 out = self._far_walls(offset_m)
@@ -821,14 +880,12 @@ class DoubleBodySolver:
     def _block(self, rows: np.ndarray, cols: np.ndarray, offset_m: float, which: int) -> np.ndarray:
         """Rows x cols of the far-wall part (which 0: S, 1: D)."""
         P, tri, C, N, A, SZ = self._arrays
-        kind, h, W, c_h, c_w = self._gp
         S = np.empty((len(rows), len(cols)))
         D = np.empty((len(rows), len(cols)))
-        _assemble_serial(np.ascontiguousarray(C[rows]), np.full(len(rows), -1), np.ascontiguousarray(P[cols]),
-                  np.ascontiguousarray(tri[cols]), np.ascontiguousarray(C[cols]), np.ascontiguousarray(N[cols]),
-                  np.ascontiguousarray(A[cols]), np.ascontiguousarray(SZ[cols]), np.zeros((0, 4)), False,
-                  self.far_ratio, kind, h, W, float(offset_m), c_h, c_w, 2, self._delta, False,
-                  np.zeros((1, 1, 1, 3)), 0.0, S, D)
+        c = np.ascontiguousarray
+        pan = panel_set(c(P[cols]), c(tri[cols]), c(C[cols]), c(N[cols]), c(A[cols]), c(SZ[cols]))
+        share = self.green_share(2, offset_m, False, table=False)._replace(skip_far_images=True)
+        _assemble_serial(c(C[rows]), np.full(len(rows), -1), pan, np.zeros((0, 4)), False, self.far_ratio, share, S, D)
         return S if which == 0 else D
 
     def _wall_low_rank(self, offset_m: float):

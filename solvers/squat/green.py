@@ -50,9 +50,19 @@ source of the closed double body, which is zero.
 from __future__ import annotations
 
 import math
+from enum import IntEnum
 
 import numpy as np
 from numba import njit, prange
+
+
+class GreenKind(IntEnum):
+    """Which planes the Green function mirrors besides the still-water plane
+    (numba compiles the members as constants)."""
+    OPEN = 0  # unbounded, or open deep water: no remainder
+    DEPTH = 1  # finite depth, infinite width
+    WIDTH = 2  # infinite depth, finite width
+    CANAL = 3  # finite depth and width
 
 K_IMAGES = 10  # direct image terms each way before the analytic tail
 RHO_MODAL = 5.0  # columns farther than RHO_MODAL * h carry only the log mode
@@ -227,21 +237,20 @@ def remainder_w(x, c, kind, h, W, y0, c_h, c_w, part, wall_near):
     """Smooth remainder R = G - (near images) for field point x and source
     point c, both in the ship's water frame (canal centre at y = -y0).
 
-    kind: 0 unbounded or open water (no remainder), 1 finite depth infinite
-    width, 2 infinite depth finite width, 3 both finite.
+    kind: a :class:`GreenKind` (as an int).
     part: 0 all, 1 the offset-independent share, 2 the offset-dependent one.
     wall_near: False when the wall images are far from the whole hull and
     are not integrated over panels (then nothing is subtracted for them).
     """
-    if kind == 0:
+    if kind == GreenKind.OPEN:
         return 0.0
     xi = x[0] - c[0]
-    if kind == 1:
+    if kind == GreenKind.DEPTH:
         if part == 2:
             return 0.0
         rho = math.sqrt(xi * xi + (x[1] - c[1]) ** 2)
         return column_p(rho, x[2], c[2], h, c_h, MASK_DEPTH)
-    if kind == 2:
+    if kind == GreenKind.WIDTH:
         if part == 1:
             return 0.0
         u = x[1] + y0 - 0.5 * W
@@ -331,7 +340,7 @@ def own_family_log_s(x0, x1, c0, c1, n0, n1, kind, h, W):
     rho2 = xi * xi + eta * eta
     if rho2 < (RHO_MODAL * h) ** 2:
         return 0.0, 0.0, False
-    if kind == 3:
+    if kind == GreenKind.CANAL:
         for dm in (-1, 1):  # neighbouring wall-period columns of the same family
             e = eta - 2.0 * W * dm
             if xi * xi + e * e < (RHO_MODAL * h) ** 2:
@@ -435,7 +444,7 @@ def own_family_table_s(x0, x1, x2, c0, c1, c2, n0, n1, n2, kind, h, W, tab, zmin
     rmax = RHO_MODAL * h
     if rho >= rmax or x2 < zmin or c2 < zmin:
         return 0.0, 0.0, False
-    if kind == 3:
+    if kind == GreenKind.CANAL:
         for dm in (-1, 1):
             e = eta - 2.0 * W * dm
             if xi * xi + e * e < rmax * rmax:
@@ -465,7 +474,7 @@ def own_family_table_s(x0, x1, x2, c0, c1, c2, n0, n1, n2, kind, h, W, tab, zmin
     dval = out2 * n2
     if rho > 0.0:
         dval += out1 * (-(xi * n0 + eta * n1) / rho)
-    if kind == 3:
+    if kind == GreenKind.CANAL:
         kk = math.pi / (2.0 * W)
         a = kk * xi
         b = kk * eta
@@ -504,7 +513,7 @@ def total_green(x, c, depth_m: float, width_m: float, offset_m: float = 0.0) -> 
     c = np.asarray(c, float)
     kind, h, W, c_h, c_w = green_params(depth_m, width_m)
     own, walls = near_image_maps(depth_m, width_m, offset_m)
-    s = remainder(x, c, kind, h, W, offset_m, c_h, c_w, 0)
+    s = remainder(x, c, int(kind), h, W, offset_m, c_h, c_w, 0)
     for sy, ty, sz, tz in np.vstack([own, walls]):
         xm = np.array([x[0], sy * x[1] + ty, sz * x[2] + tz])
         s += 1.0 / np.linalg.norm(xm - c)
@@ -514,7 +523,7 @@ def total_green(x, c, depth_m: float, width_m: float, offset_m: float = 0.0) -> 
 def green_params(depth_m: float, width_m: float):
     """(kind, h, W, C(h), C(W)) for :func:`remainder`."""
     hf, wf = math.isfinite(depth_m), math.isfinite(width_m)
-    kind = (1 if hf else 0) + (2 if wf else 0)
+    kind = GreenKind((GreenKind.DEPTH if hf else 0) + (GreenKind.WIDTH if wf else 0))
     h = depth_m if hf else 0.0
     W = width_m if wf else 0.0
     c_h = regularisation_constant(h) if hf else 0.0

@@ -72,6 +72,44 @@ def _gauss_sd(x, p, n, area):
     return s * f, d * f
 
 
+@njit(cache=True, nogil=True)
+def gauss_nodes(P, N, A):
+    """(n, 4, 4): the 2 x 2 Gauss points of each bilinear panel (x, y, z)
+    and their weights scaled so that they sum to the plane area, in the
+    order of :func:`_gauss_sd`, for assembly loops (:func:`gauss_sd_nodes`)."""
+    n = P.shape[0]
+    out = np.empty((n, 4, 4))
+    for j in range(n):
+        p = P[j]
+        wsum = 0.0
+        for q in range(4):  # (u, v) in the order of _gauss_sd: (G0, G0), (G0, G1), (G1, G0), (G1, G1)
+            out[j, q, 0], out[j, q, 1], out[j, q, 2], out[j, q, 3] = bilinear_gauss_node(
+                p, _G0 if q < 2 else _G1, _G0 if q % 2 == 0 else _G1)
+            wsum += out[j, q, 3]
+        f = A[j] / wsum if wsum > 0 else 0.0
+        for q in range(4):
+            out[j, q, 3] *= f
+    return out
+
+
+@njit(cache=True, nogil=True, inline="always")
+def gauss_sd_nodes(x0, x1, x2, GQ, j, n0, n1, n2):
+    """(S, D) of panel j (unit normal n) at field point x from its
+    precomputed Gauss nodes ``GQ`` (:func:`gauss_nodes`): :func:`_gauss_sd`
+    with the area scaling folded into the weights (same to round-off)."""
+    s = 0.0
+    d = 0.0
+    for q in range(4):
+        ex = x0 - GQ[j, q, 0]
+        ey = x1 - GQ[j, q, 1]
+        ez = x2 - GQ[j, q, 2]
+        r2 = ex * ex + ey * ey + ez * ez
+        r = math.sqrt(r2)
+        s += GQ[j, q, 3] / r
+        d += GQ[j, q, 3] * (ex * n0 + ey * n1 + ez * n2) / (r2 * r)
+    return s, d
+
+
 @njit(cache=True)
 def _tri_solid_angle(x, a, b, c):
     """Van Oosterom-Strackee signed solid angle of triangle (a, b, c) seen

@@ -47,7 +47,7 @@ from ..errors import InputError, require_finite, require_positive_finite
 from ..hull.mesh import Mesh
 from .cross_flow import LateralProfile, cross_flow_forces
 from .double_body import DoubleBodySolver, EdgeGradient, FlowSolution, check_wetted_mesh
-from .green import near_image_maps
+from .green import GreenKind, near_image_maps
 from .kernels import panel_arrays
 
 #: Largest |drift| the lifting potential model is used for: linear Kutta
@@ -395,19 +395,16 @@ class LiftingSolver:
     def _wake_columns(self, maps: np.ndarray, part: int, offset_m: float, wall_near: bool) -> np.ndarray:
         """(n, m): dipole influence of every wake strip on the hull
         centroids for one share of the images (as the hull's own blocks)."""
-        from .double_body import _assemble
+        from .double_body import _assemble, panel_set
 
         db = self.double_body
-        kind, h, W, c_h, c_w = db._gp
-        P, tri, C, N, A, SZ = self._wake_arrays
         fx = np.ascontiguousarray(db._arrays[2])
-        n, nw = len(fx), len(C)
+        n, nw = len(fx), len(self._wake_arrays[2])
         S = np.empty((n, nw))
         D = np.empty((n, nw))
-        tab, zmin = db._table(part)
-        _assemble(fx, np.full(n, -1), P, tri, C, N, A, SZ, np.ascontiguousarray(maps, dtype=float).reshape(-1, 4),
-                  False, db.far_ratio, kind, h, W, float(offset_m), c_h, c_w, part if kind > 0 else 0, db._delta,
-                  bool(wall_near), tab, zmin, S, D)
+        share = db.green_share(part, offset_m, wall_near)._replace(skip_far_images=True)
+        _assemble(fx, np.full(n, -1), panel_set(*self._wake_arrays), np.ascontiguousarray(maps, dtype=float).reshape(-1, 4),
+                  False, db.far_ratio, share, S, D)
         return D @ self._strip_sum
 
     def kutta_block(self) -> _KuttaOwn:
@@ -422,7 +419,7 @@ class LiftingSolver:
             t = time.perf_counter()
             maps, _ = near_image_maps(db.canal.depth_m, db.canal.width_m, 0.0, db.unbounded)
             kind = db._gp[0]
-            W0 = self._wake_columns(maps, 1 if kind in (1, 3) else 0, 0.0, True)
+            W0 = self._wake_columns(maps, 1 if kind in (GreenKind.DEPTH, GreenKind.CANAL) else 0, 0.0, True)
             te = self.trailing_edge
             self._kutta = _KuttaOwn(own, W0, te.port, te.starboard)
             self.timings_s["assemble_wake"] = time.perf_counter() - t
