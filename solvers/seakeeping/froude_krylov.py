@@ -37,6 +37,7 @@ to round-off. Spread seas use the direct sums.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -507,78 +508,104 @@ def _mark_wholly_wet(j, wet_table, rotation, cog, whole, wet_area, zw_all):
                           + rotation[2, 2] * wet_table[j, 6]) / a_tot
 
 
-@njit(cache=True)
-def _fk_kernel_expansion(corners_body, is_tri, centre_body, radius, wet_table, rotation, cog, t, amp, k, omega_e,
-                         phase, cos_b, sin_b, step_re, step_im, decay, taylor, h, rho, g, out_force, out_moment,
-                         wet_area, elevation, world, buf, cache_key, cache_er, cache_ei, cache_coef0, cache_crest):
-    """As :func:`_fk_kernel` (same clipping, pressure model and sums), with the incident
-    field from the local expansion; the panels are placed here (body -> seakeeping frame).
-    ``centre_body`` (n, 3) and ``radius`` (n,): each panel's centre (corner mean) and the
-    largest distance of a corner from it, body frame; ``world`` (n, 4, 3) and ``buf``
-    (n, 2, 10) are work arrays; ``wet_table`` (n, 28) the body-frame integrals of
-    :func:`panel_wet_integrals`.
+class FKHull(NamedTuple):
+    """Body-frame panel data of :func:`_fk_kernel_expansion`: corners (n, 4, 3) relative
+    to G, triangle flags, centres (n, 3) and corner radii (n,) of
+    :func:`panel_centres_and_radii`, the whole-panel integrals (n, 28) of
+    :func:`panel_wet_integrals`; water density (kg/m^3) and gravity (m/s^2)."""
+    corners_body: np.ndarray
+    is_tri: np.ndarray
+    centre_body: np.ndarray
+    radius: np.ndarray
+    wet_table: np.ndarray
+    rho: float
+    g: float
 
-    A panel whose lowest possible corner (centre height - radius) lies above
-    the bound of the wave crest over its column (:func:`_column_crest_bounds`)
-    is certainly dry: it is neither placed, nor its elevation evaluated, nor
-    clipped (``wet_area`` 0, ``elevation`` NaN); one whose highest possible
-    corner lies below the bound of the trough is certainly wholly wet, and its
-    elevation is not evaluated either (``elevation`` +inf). For the others the
-    elevation at the centre is evaluated; then a panel whose lowest possible
-    corner is above it is dry (not placed, not clipped), one whose highest
-    possible corner (centre height + radius) is below it is wholly wet: its
-    integrals are the rigid transform of the body-frame ones (``wet_table``;
-    no placement, no clipping), and its load is summed in body axes and
-    rotated once. Only the panels the surface may cut are placed and
-    clipped. The panel centre's horizontal position comes from
-    ``centre_body``. All this equals the clipped sums to round-off.
 
-    Row-0 cache (``cache_*``; arrays with no rows: no cache): the column
-    phasors, row-0 coefficients and crest bounds depend only on t, the
-    amplitudes and the columns (m0, n_m). With a cache the caller promises
-    that equal t means equal ``amp`` (the engine's ramped amplitudes are a
-    function of t), and an evaluation at the same t and columns as the
-    cached one reuses them (RK4's two mid-step stages; a step's last stage
-    and the next step's first): the same numbers, computed once."""
-    n_pan = corners_body.shape[0]
+class FKSea(NamedTuple):
+    """A long-crested sea for the local expansion (:class:`WaveField`'s arrays, the
+    amplitudes apart): wavenumbers, encounter frequencies, phases, direction cosines,
+    the column step e^{-i k h} (re, im), the row decay e^{-k h}, the Taylor table
+    k^q / q! (N, L) and the grid spacing h (m)."""
+    k: np.ndarray
+    omega_e: np.ndarray
+    phase: np.ndarray
+    cos_b: float
+    sin_b: float
+    step_re: np.ndarray
+    step_im: np.ndarray
+    decay: np.ndarray
+    taylor: np.ndarray
+    h: float
+
+
+class FKWork(NamedTuple):
+    """Outputs and work arrays of :func:`_fk_kernel_expansion`: force (3,) and moment (3,),
+    per-panel wetted area and elevation, placed corners (n, 4, 3), clipped integrals (n, 2, 10)."""
+    force: np.ndarray
+    moment: np.ndarray
+    wet_area: np.ndarray
+    elevation: np.ndarray
+    world: np.ndarray
+    buf: np.ndarray
+
+
+class RowCache(NamedTuple):
+    """Row-0 cache of :func:`_fk_kernel_expansion` (:func:`row_cache`): key (t, m0, n_m),
+    column phasors (re, im), row-0 coefficients and crest bounds; arrays with no rows: no cache."""
+    key: np.ndarray
+    er: np.ndarray
+    ei: np.ndarray
+    coef0: np.ndarray
+    crest: np.ndarray
+
+
+@njit(cache=True, inline='always')
+def _place_centres(hull, rotation, cog, cos_b, sin_b):
+    """Each panel centre's abscissa s along the wave direction and the heights of its
+    lowest and highest possible corner (centre height -+ radius), seakeeping frame."""
+    cb = hull.centre_body
+    n_pan = cb.shape[0]
     s = np.empty(n_pan)
     zlow = np.empty(n_pan)
     zhigh = np.empty(n_pan)
     for j in range(n_pan):
-        cx = cog[0] + rotation[0, 0] * centre_body[j, 0] + rotation[0, 1] * centre_body[j, 1] + rotation[0, 2] * centre_body[j, 2]
-        cy = cog[1] + rotation[1, 0] * centre_body[j, 0] + rotation[1, 1] * centre_body[j, 1] + rotation[1, 2] * centre_body[j, 2]
-        cz = cog[2] + rotation[2, 0] * centre_body[j, 0] + rotation[2, 1] * centre_body[j, 1] + rotation[2, 2] * centre_body[j, 2]
+        cx = cog[0] + rotation[0, 0] * cb[j, 0] + rotation[0, 1] * cb[j, 1] + rotation[0, 2] * cb[j, 2]
+        cy = cog[1] + rotation[1, 0] * cb[j, 0] + rotation[1, 1] * cb[j, 1] + rotation[1, 2] * cb[j, 2]
+        cz = cog[2] + rotation[2, 0] * cb[j, 0] + rotation[2, 1] * cb[j, 1] + rotation[2, 2] * cb[j, 2]
         s[j] = cx * cos_b + cy * sin_b
-        zlow[j] = cz - radius[j]
-        zhigh[j] = cz + radius[j]
-    m0, n_m, col, ds = _grid_columns(s, h)
-    for i in range(3):
-        out_force[i] = 0.0
-        out_moment[i] = 0.0
-    coef0 = np.empty((0, taylor.shape[1]))
-    if amp.shape[0] == 0:
-        crest = np.empty((n_m, 2))
-        crest[:, 0] = DRY_MARGIN_M
-        crest[:, 1] = -DRY_MARGIN_M
-    elif (cache_er.shape[0] >= n_m and cache_key[0] == t and cache_key[1] == m0 and cache_key[2] == n_m):
-        er = cache_er[:n_m]
-        ei = cache_ei[:n_m]
-        coef0 = cache_coef0[:2 * n_m]
-        crest = cache_crest[:n_m]
-    else:
-        # elevation (row 0) first: it sets the clipping
-        er, ei = _column_phasors(amp, k, omega_e, phase, step_re, step_im, t, h, m0, n_m)
-        coef0 = _centre_coefficients(er, ei, decay, taylor, np.zeros(n_m, dtype=np.int64), np.arange(n_m))
-        crest = _column_crest_bounds(coef0, h)
-        if cache_er.shape[0] >= n_m:
-            cache_er[:n_m] = er
-            cache_ei[:n_m] = ei
-            cache_coef0[:2 * n_m] = coef0
-            cache_crest[:n_m] = crest
-            cache_key[0] = t
-            cache_key[1] = m0
-            cache_key[2] = n_m
-    # candidates: panels neither certainly dry nor certainly wholly wet; their elevation evaluated
+        zlow[j] = cz - hull.radius[j]
+        zhigh[j] = cz + hull.radius[j]
+    return s, zlow, zhigh
+
+
+@njit(cache=True, inline='always')
+def _row0(t, amp, sea, m0, n_m, cache):
+    """(phasors re, im, row-0 coefficients, crest bounds) of columns m0..m0 + n_m - 1,
+    from ``cache`` when it holds this t and these columns, else computed (and cached)."""
+    if cache.er.shape[0] >= n_m and cache.key[0] == t and cache.key[1] == m0 and cache.key[2] == n_m:
+        return cache.er[:n_m], cache.ei[:n_m], cache.coef0[:2 * n_m], cache.crest[:n_m]
+    # elevation (row 0) first: it sets the clipping
+    er, ei = _column_phasors(amp, sea.k, sea.omega_e, sea.phase, sea.step_re, sea.step_im, t, sea.h, m0, n_m)
+    coef0 = _centre_coefficients(er, ei, sea.decay, sea.taylor, np.zeros(n_m, dtype=np.int64), np.arange(n_m))
+    crest = _column_crest_bounds(coef0, sea.h)
+    if cache.er.shape[0] >= n_m:
+        cache.er[:n_m] = er
+        cache.ei[:n_m] = ei
+        cache.coef0[:2 * n_m] = coef0
+        cache.crest[:n_m] = crest
+        cache.key[0] = t
+        cache.key[1] = m0
+        cache.key[2] = n_m
+    return er, ei, coef0, crest
+
+
+@njit(cache=True, inline='always')
+def _sort_by_crest(zlow, zhigh, col, crest, wet_table, wet_area, elevation):
+    """Panels certainly dry (marked), certainly wholly wet (``sure_wet``) and the
+    candidates (``cand``) by the crest and trough bounds of their columns; returns
+    (cand, n_cand, sure_wet, n_sure, lowest candidate corner or 0)."""
+    n_pan = zlow.shape[0]
     cand = np.empty(n_pan, dtype=np.int64)
     sure_wet = np.empty(n_pan, dtype=np.int64)
     n_cand = 0
@@ -597,23 +624,38 @@ def _fk_kernel_expansion(corners_body, is_tri, centre_body, radius, wet_table, r
             continue
         cand[n_cand] = j
         n_cand += 1
-    # rows needed: down to the lowest possible corner (wetted centroids lie above it)
-    n_rows = int(math.floor(-zmin / h + 0.5)) + 1
-    if n_cand + n_sure == 0:
-        return m0, coef0
+    return cand, n_cand, sure_wet, n_sure, zmin
+
+
+@njit(cache=True, inline='always')
+def _candidate_elevations(amp, coef0, col, ds, cand, n_cand, elevation):
+    """The elevation at the candidates' centres from the row-0 series."""
     if amp.shape[0] == 0:
         for q in range(n_cand):
             elevation[cand[q]] = 0.0
-    else:
-        zc = np.empty(n_cand)
-        cc = np.empty(n_cand, dtype=np.int64)
-        dc = np.empty(n_cand)
-        for q in range(n_cand):
-            cc[q] = col[cand[q]]
-            dc[q] = ds[cand[q]]
-        _series_grouped(coef0, cc, np.zeros(n_cand), dc, False, zc, zc)
-        for q in range(n_cand):
-            elevation[cand[q]] = zc[q]
+        return
+    zc = np.empty(n_cand)
+    cc = np.empty(n_cand, dtype=np.int64)
+    dc = np.empty(n_cand)
+    for q in range(n_cand):
+        cc[q] = col[cand[q]]
+        dc[q] = ds[cand[q]]
+    _series_grouped(coef0, cc, np.zeros(n_cand), dc, False, zc, zc)
+    for q in range(n_cand):
+        elevation[cand[q]] = zc[q]
+
+
+@njit(cache=True, inline='always')
+def _wet_panels(hull, rotation, cog, zlow, zhigh, cand, n_cand, sure_wet, n_sure, work):
+    """The wetted panels: the certainly wholly wet ones, then the candidates wholly
+    under their plane (from the body-frame tables) or cut by it (placed and clipped
+    into ``work.buf``). Returns (wet_idx, n_wet, wetted centroid heights, whole flags)."""
+    n_pan = zlow.shape[0]
+    wet_table = hull.wet_table
+    corners_body = hull.corners_body
+    world = work.world
+    buf = work.buf
+    wet_area = work.wet_area
     pts = np.empty((4, 3))
     zw_all = np.empty(n_pan)
     whole = np.zeros(n_pan, dtype=np.bool_)
@@ -626,7 +668,7 @@ def _fk_kernel_expansion(corners_body, is_tri, centre_body, radius, wet_table, r
         n_wet += 1
     for q in range(n_cand):
         j = cand[q]
-        zeta = elevation[j]
+        zeta = work.elevation[j]
         if zlow[j] > zeta:  # every corner above the plane: dry
             wet_area[j] = 0.0
             continue
@@ -642,7 +684,7 @@ def _fk_kernel_expansion(corners_body, is_tri, centre_body, radius, wet_table, r
                                   + rotation[a, 1] * corners_body[j, c, 1] + rotation[a, 2] * corners_body[j, c, 2])
         wa = _clip_triangle_scalar(world, j, 0, 1, 2, zeta, pts, buf, 0)
         za = buf[j, 0, 6]
-        n_tri = 1 if is_tri[j] else 2
+        n_tri = 1 if hull.is_tri[j] else 2
         if n_tri == 2:
             wa += _clip_triangle_scalar(world, j, 0, 2, 3, zeta, pts, buf, 1)
             za += buf[j, 1, 6]
@@ -653,44 +695,61 @@ def _fk_kernel_expansion(corners_body, is_tri, centre_body, radius, wet_table, r
             zw_all[j] = za / wa
             wet_idx[n_wet] = j
             n_wet += 1
-    if n_wet == 0:
-        return m0, coef0
+    return wet_idx, n_wet, zw_all, whole
+
+
+@njit(cache=True, inline='always')
+def _wet_pressures(amp, sea, er, ei, coef0, col, ds, n_m, n_rows, wet_idx, n_wet, zw_all):
+    """p_dyn/(rho g) and its z-derivative at the wetted centroids: the series of each
+    point's nearest centre (row r at z = -r h, column m; row 0 known already), linear
+    above the mean level."""
+    h = sea.h
     pdyn = np.zeros(n_wet)
     dpdyn = np.zeros(n_wet)
-    if amp.shape[0] > 0:
-        # centres used by the wetted centroids: row r (z = -r h), column m; row 0 is known already
-        slot = np.full((n_rows, n_m), -1, dtype=np.int64)
-        rows = np.empty(n_wet, dtype=np.int64)
-        cols = np.empty(n_wet, dtype=np.int64)
-        n_used = 0
-        centre = np.empty(n_wet, dtype=np.int64)
-        dzw = np.empty(n_wet)
-        dsw = np.empty(n_wet)
-        for q in range(n_wet):
-            j = wet_idx[q]
-            zw = zw_all[j]
-            r = min(int(math.floor(-zw / h + 0.5)), n_rows - 1) if zw < 0.0 else 0
-            m = col[j]
-            if r > 0 and slot[r, m] < 0:
-                slot[r, m] = n_used
-                rows[n_used] = r
-                cols[n_used] = m
-                n_used += 1
-            centre[q] = slot[r, m]
-            dsw[q] = ds[j]
-            dzw[q] = zw + r * h if zw < 0.0 else 0.0  # above the mean level: values at z = 0, then linear
-        coef = np.empty((2 * (n_used + n_m), taylor.shape[1]))
-        if n_used > 0:
-            coef[: 2 * n_used] = _centre_coefficients(er, ei, decay, taylor, rows[:n_used], cols[:n_used])
-        coef[2 * n_used:] = coef0
-        for q in range(n_wet):
-            if centre[q] < 0:
-                centre[q] = n_used + col[wet_idx[q]]
-        _series_grouped(coef, centre, dzw, dsw, True, pdyn, dpdyn)
-        for q in range(n_wet):
-            zw = zw_all[wet_idx[q]]
-            if zw > 0.0:
-                pdyn[q] += zw * dpdyn[q]
+    if amp.shape[0] == 0:
+        return pdyn, dpdyn
+    slot = np.full((n_rows, n_m), -1, dtype=np.int64)
+    rows = np.empty(n_wet, dtype=np.int64)
+    cols = np.empty(n_wet, dtype=np.int64)
+    n_used = 0
+    centre = np.empty(n_wet, dtype=np.int64)
+    dzw = np.empty(n_wet)
+    dsw = np.empty(n_wet)
+    for q in range(n_wet):
+        j = wet_idx[q]
+        zw = zw_all[j]
+        r = min(int(math.floor(-zw / h + 0.5)), n_rows - 1) if zw < 0.0 else 0
+        m = col[j]
+        if r > 0 and slot[r, m] < 0:
+            slot[r, m] = n_used
+            rows[n_used] = r
+            cols[n_used] = m
+            n_used += 1
+        centre[q] = slot[r, m]
+        dsw[q] = ds[j]
+        dzw[q] = zw + r * h if zw < 0.0 else 0.0  # above the mean level: values at z = 0, then linear
+    coef = np.empty((2 * (n_used + n_m), sea.taylor.shape[1]))
+    if n_used > 0:
+        coef[: 2 * n_used] = _centre_coefficients(er, ei, sea.decay, sea.taylor, rows[:n_used], cols[:n_used])
+    coef[2 * n_used:] = coef0
+    for q in range(n_wet):
+        if centre[q] < 0:
+            centre[q] = n_used + col[wet_idx[q]]
+    _series_grouped(coef, centre, dzw, dsw, True, pdyn, dpdyn)
+    for q in range(n_wet):
+        zw = zw_all[wet_idx[q]]
+        if zw > 0.0:
+            pdyn[q] += zw * dpdyn[q]
+    return pdyn, dpdyn
+
+
+@njit(cache=True, inline='always')
+def _sum_loads(hull, rotation, cog, wet_idx, n_wet, zw_all, whole, pdyn, dpdyn, work):
+    """Add the loads of p(z) = alpha + beta z on the wetted panels to ``work.force`` and
+    ``work.moment``: wholly wet panels from their body-frame tables, summed in body axes
+    and rotated once, clipped ones triangle by triangle."""
+    rho = hull.rho
+    g = hull.g
     fb = np.zeros(3)  # load of the wholly wet panels, body axes
     mb = np.zeros(3)
     r2x, r2y, r2z = rotation[2, 0], rotation[2, 1], rotation[2, 2]
@@ -701,17 +760,76 @@ def _fk_kernel_expansion(corners_body, is_tri, centre_body, radius, wet_table, r
         alpha = rho * g * (pdyn[q] - zw) - beta * zw
         if whole[j]:
             # F = -R [(alpha + beta z_G) S + beta N r2], M = -R [(alpha + beta z_G) P + beta T r2]
-            wt = wet_table[j]
+            wt = hull.wet_table[j]
             c1 = alpha + beta * cog[2]
             for a in range(3):
                 fb[a] -= c1 * wt[a] + beta * (wt[10 + 3 * a] * r2x + wt[11 + 3 * a] * r2y + wt[12 + 3 * a] * r2z)
                 mb[a] -= c1 * wt[7 + a] + beta * (wt[19 + 3 * a] * r2x + wt[20 + 3 * a] * r2y + wt[21 + 3 * a] * r2z)
         else:
             for tri_k in range(2):
-                _add_linear_pressure(buf[j, tri_k], alpha, beta, cog, out_force, out_moment)
+                _add_linear_pressure(work.buf[j, tri_k], alpha, beta, cog, work.force, work.moment)
     for a in range(3):
-        out_force[a] += rotation[a, 0] * fb[0] + rotation[a, 1] * fb[1] + rotation[a, 2] * fb[2]
-        out_moment[a] += rotation[a, 0] * mb[0] + rotation[a, 1] * mb[1] + rotation[a, 2] * mb[2]
+        work.force[a] += rotation[a, 0] * fb[0] + rotation[a, 1] * fb[1] + rotation[a, 2] * fb[2]
+        work.moment[a] += rotation[a, 0] * mb[0] + rotation[a, 1] * mb[1] + rotation[a, 2] * mb[2]
+
+
+@njit(cache=True)
+def _fk_kernel_expansion(hull, rotation, cog, t, amp, sea, work, cache):
+    """As :func:`_fk_kernel` (same clipping, pressure model and sums), with the incident
+    field from the local expansion; the panels (``hull``, :class:`FKHull`) are placed
+    here (body -> seakeeping frame: ``rotation``, G at ``cog``) at time t (s) in the sea
+    ``sea`` (:class:`FKSea`) of amplitudes ``amp`` (m); loads and per-panel values into
+    ``work`` (:class:`FKWork`), ``cache`` the row-0 cache (:class:`RowCache`).
+
+    A panel whose lowest possible corner (centre height - radius) lies above
+    the bound of the wave crest over its column (:func:`_column_crest_bounds`)
+    is certainly dry: it is neither placed, nor its elevation evaluated, nor
+    clipped (``wet_area`` 0, ``elevation`` NaN); one whose highest possible
+    corner lies below the bound of the trough is certainly wholly wet, and its
+    elevation is not evaluated either (``elevation`` +inf). For the others the
+    elevation at the centre is evaluated; then a panel whose lowest possible
+    corner is above it is dry (not placed, not clipped), one whose highest
+    possible corner (centre height + radius) is below it is wholly wet: its
+    integrals are the rigid transform of the body-frame ones (``wet_table``;
+    no placement, no clipping), and its load is summed in body axes and
+    rotated once. Only the panels the surface may cut are placed and
+    clipped. All this equals the clipped sums to round-off.
+
+    Row-0 cache: the column phasors, row-0 coefficients and crest bounds
+    depend only on t, the amplitudes and the columns (m0, n_m). With a cache
+    the caller promises that equal t means equal ``amp`` (the engine's ramped
+    amplitudes are a function of t), and an evaluation at the same t and
+    columns as the cached one reuses them (RK4's two mid-step stages; a
+    step's last stage and the next step's first): the same numbers, computed
+    once. Returns (m0, row-0 coefficients)."""
+    h = sea.h
+    s, zlow, zhigh = _place_centres(hull, rotation, cog, sea.cos_b, sea.sin_b)
+    m0, n_m, col, ds = _grid_columns(s, h)
+    for i in range(3):
+        work.force[i] = 0.0
+        work.moment[i] = 0.0
+    if amp.shape[0] == 0:
+        coef0 = np.empty((0, sea.taylor.shape[1]))
+        er = np.empty((0, 0))
+        ei = np.empty((0, 0))
+        crest = np.empty((n_m, 2))
+        crest[:, 0] = DRY_MARGIN_M
+        crest[:, 1] = -DRY_MARGIN_M
+    else:
+        er, ei, coef0, crest = _row0(t, amp, sea, m0, n_m, cache)
+    cand, n_cand, sure_wet, n_sure, zmin = _sort_by_crest(zlow, zhigh, col, crest, hull.wet_table, work.wet_area,
+                                                          work.elevation)
+    # rows needed: down to the lowest possible corner (wetted centroids lie above it)
+    n_rows = int(math.floor(-zmin / h + 0.5)) + 1
+    if n_cand + n_sure == 0:
+        return m0, coef0
+    _candidate_elevations(amp, coef0, col, ds, cand, n_cand, work.elevation)
+    wet_idx, n_wet, zw_all, whole = _wet_panels(hull, rotation, cog, zlow, zhigh, cand, n_cand, sure_wet, n_sure,
+                                                work)
+    if n_wet == 0:
+        return m0, coef0
+    pdyn, dpdyn = _wet_pressures(amp, sea, er, ei, coef0, col, ds, n_m, n_rows, wet_idx, n_wet, zw_all)
+    _sum_loads(hull, rotation, cog, wet_idx, n_wet, zw_all, whole, pdyn, dpdyn, work)
     return m0, coef0
 
 
@@ -784,6 +902,11 @@ class WaveField:
             taylor[q] = taylor[q - 1] * self.k / q
         self.taylor = np.ascontiguousarray(taylor.T)  # (N, L): k_i^q / q!
 
+    def expansion_sea(self) -> FKSea:
+        """The arrays of the local expansion as :func:`_fk_kernel_expansion` takes them."""
+        return FKSea(self.k, self.omega_e, self.phase, self.cos_b, self.sin_b, self.step_re, self.step_im, self.decay,
+                     self.taylor, self.expansion_step_m)
+
     def elevation(self, x, y, t: float) -> np.ndarray:
         """zeta (m) at points (x, y) of the moving frame at time t (s).
 
@@ -810,7 +933,7 @@ class WaveField:
         return wave_elevation(x, y, float(t), self.amp, self.kx, self.ky, self.omega_e, self.phase)
 
 
-_NO_ROW_CACHE = (np.full(3, np.nan), np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 2)))
+_NO_ROW_CACHE = RowCache(np.full(3, np.nan), np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 2)))
 """Row-0 cache arguments of :func:`_fk_kernel_expansion` that disable it (the Python path:
 ``WaveField.amp`` may change between calls at the same t)."""
 
@@ -821,7 +944,8 @@ def row_cache(n_panels_span_m: float, waves: "WaveField"):
     n = waves.amp.shape[0]
     cap = int(2.0 * n_panels_span_m / waves.expansion_step_m) + 3
     lt = waves.taylor.shape[1]
-    return (np.full(3, np.nan), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((2 * cap, lt)), np.zeros((cap, 2)))
+    return RowCache(np.full(3, np.nan), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((2 * cap, lt)),
+                    np.zeros((cap, 2)))
 
 
 def panel_centres_and_radii(corners: np.ndarray, is_triangle: np.ndarray):
@@ -904,6 +1028,9 @@ class FroudeKrylov:
         self._buf = np.empty((n, 2, 10))
         self.centre_body, self.radius_m = panel_centres_and_radii(self.corners_body, self.is_triangle)
         self.wet_table = panel_wet_integrals(self.corners_body, self.is_triangle)
+        self._hull = FKHull(self.corners_body, self.is_triangle, self.centre_body, self.radius_m, self.wet_table,
+                            self.rho, self.g)
+        self._work = FKWork(self._force, self._moment, self.wet_area_m2, self.elevation_m, self._world, self._buf)
 
     @classmethod
     def from_mesh(cls, mesh, cog_ship_m, **kw) -> "FroudeKrylov":
@@ -918,14 +1045,9 @@ class FroudeKrylov:
         seakeeping rotation matrix."""
         if not waves.long_crested:
             return self.loads_reference(position_m, rotation, t, waves)
-        m0, coef0 = _fk_kernel_expansion(
-            self.corners_body, self.is_triangle, self.centre_body, self.radius_m, self.wet_table,
-            np.ascontiguousarray(rotation, dtype=float),
-            np.ascontiguousarray(position_m, dtype=float), float(t), waves.amp, waves.k, waves.omega_e, waves.phase,
-            waves.cos_b, waves.sin_b, waves.step_re, waves.step_im, waves.decay, waves.taylor, waves.expansion_step_m,
-            self.rho, self.g, self._force, self._moment, self.wet_area_m2, self.elevation_m, self._world, self._buf,
-            *_NO_ROW_CACHE,
-        )
+        m0, coef0 = _fk_kernel_expansion(self._hull, np.ascontiguousarray(rotation, dtype=float),
+                                         np.ascontiguousarray(position_m, dtype=float), float(t), waves.amp,
+                                         waves.expansion_sea(), self._work, _NO_ROW_CACHE)
         waves._row0 = (float(t), waves.amp, m0, coef0)
         return np.concatenate([self._force, self._moment])
 

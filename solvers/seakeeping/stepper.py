@@ -46,7 +46,8 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from .froude_krylov import _elevation_expansion, _elevation_from_row, _fk_kernel_expansion
+from .froude_krylov import (FKHull, FKSea, FKWork, RowCache, _elevation_expansion, _elevation_from_row,
+                            _fk_kernel_expansion)
 from .water_on_deck import _deck_rate_and_loads, _place
 
 STATUS_RUNNING, STATUS_CAPSIZED, STATUS_DIVERGED = 0, 1, 2
@@ -240,11 +241,13 @@ def froude_krylov(t, pos, rot, amp, sea, ship, work):
     """Froude-Krylov and hydrostatic force and moment into ``work.force``, ``work.moment``
     (:func:`~solvers.seakeeping.froude_krylov._fk_kernel_expansion`); returns its (m0, row-0
     coefficients) for the sea level at the deck openings."""
-    return _fk_kernel_expansion(ship.corners_body, ship.is_tri, ship.centre_body, ship.radius, ship.wet_table, rot,
-                                pos, t, amp, sea.k, sea.omega_e, sea.phase, sea.cos_b, sea.sin_b, sea.step_re,
-                                sea.step_im, sea.decay, sea.taylor, sea.h, ship.rho, ship.g, work.force, work.moment,
-                                work.wet_area, work.elevation, work.world, work.buf, work.cache_key, work.cache_er,
-                                work.cache_ei, work.cache_coef0, work.cache_crest)
+    return _fk_kernel_expansion(
+        FKHull(ship.corners_body, ship.is_tri, ship.centre_body, ship.radius, ship.wet_table, ship.rho, ship.g),
+        rot, pos, t, amp,
+        FKSea(sea.k, sea.omega_e, sea.phase, sea.cos_b, sea.sin_b, sea.step_re, sea.step_im, sea.decay, sea.taylor,
+              sea.h),
+        FKWork(work.force, work.moment, work.wet_area, work.elevation, work.world, work.buf),
+        RowCache(work.cache_key, work.cache_er, work.cache_ei, work.cache_coef0, work.cache_crest))
 
 
 @njit(cache=True)
