@@ -95,8 +95,12 @@ def main(argv=None) -> int:
                 "default_offsets_serial": study_and_lu(None, offsets_serial=True)}
     n = settings["default"]["n_unknowns"]
     out = {"mesh": args.mesh, "n_unknowns": n, "load_average": list(os.getloadavg()), "settings": settings,
-           "same_sinkage_both_settings": all(r["sinkage_mm"] == settings["default"]["sinkage_mm"]
-                                             for r in settings.values())}
+           # threads over the offsets change no bit; BLAS at one thread sums its LU in another order
+           "offsets_threaded_same_as_serial": settings["default"]["sinkage_mm"] == settings[
+               "default_offsets_serial"]["sinkage_mm"],
+           "one_thread_max_relative_sinkage_difference": max(
+               abs(a - b) / abs(a) for a, b in zip(settings["default"]["sinkage_mm"],
+                                                   settings["one_thread"]["sinkage_mm"]))}
     # the assembly shortcuts against the previous path, same mesh, same run
     from solvers.squat import DoubleBodySolver, RectangularCanal
 
@@ -143,12 +147,15 @@ def main(argv=None) -> int:
             label += ", offsets one after another" if name == "default_offsets_serial" else ", offsets on threads"
         tim = r["timings_s"]
         print(f"  {label}: seed study (4 offsets, warm) {r['study_total_s']:.3f} s, solver {r['study_solver_s']:.3f} s "
-              f"(summed over threads: assemble own {tim.get('assemble_own', 0):.3f}, walls {tim.get('assemble_walls', 0):.3f}, "
-              f"LU {tim.get('lu', 0):.3f}, solves {tim.get('solve', 0):.3f}, GMRES iterations {r['gmres_iterations']}); "
+              f"(summed over threads: assemble own {tim.get('assemble_own', 0):.3f}, "
+              f"walls {tim.get('assemble_walls', 0):.3f}, LU {tim.get('lu', 0):.3f}, solves {tim.get('solve', 0):.3f}, "
+              f"GMRES iterations {r['gmres_iterations']}); "
               f"one dense LU of {n}: {r['dense_lu_s']:.3f} s -> study/LU = {r['study_over_lu']:.1f} "
               f"(target <= 4, goal 2), solver/LU = {r['solver_over_lu']:.1f}")
-    print(f"  sinkage at 1 m/s [mm]: {', '.join(f'{s:.2f}' for s in settings['default']['sinkage_mm'])} "
-          f"({'the same' if out['same_sinkage_both_settings'] else 'DIFFERENT'} at every setting)")
+    print(f"  sinkage at 1 m/s [mm]: {', '.join(f'{s:.2f}' for s in settings['default']['sinkage_mm'])}; offsets "
+          f"on threads {'bit for bit as' if out['offsets_threaded_same_as_serial'] else 'DIFFERENT from'} one after "
+          f"another; one thread differs by {out['one_thread_max_relative_sinkage_difference']:.1e} (relative: "
+          f"BLAS's LU at one thread, as before the offsets were threaded)")
     print(f"  solver, 4 offsets: plain assembly (all rows, five point images on far columns, full wall blocks) "
           f"{t_prev:.3f} s, with the shortcuts {t_fast:.3f} s -> {t_prev / t_fast:.2f}x; forces differ by "
           f"{out['fast_path_max_relative_force_difference']:.1e} (relative)")

@@ -886,6 +886,7 @@ class WaveField:
 
     def _setup_expansion(self, direction_rad):
         self._row0 = None  # (t, amp, m0, coefficients) of the last FroudeKrylov evaluation
+        self._sea = None  # expansion_sea()
         b = np.asarray(direction_rad, dtype=float)
         self.long_crested = bool(np.all(b == b[0]))
         self.cos_b = float(np.cos(b[0]))
@@ -903,9 +904,12 @@ class WaveField:
         self.taylor = np.ascontiguousarray(taylor.T)  # (N, L): k_i^q / q!
 
     def expansion_sea(self) -> FKSea:
-        """The arrays of the local expansion as :func:`_fk_kernel_expansion` takes them."""
-        return FKSea(self.k, self.omega_e, self.phase, self.cos_b, self.sin_b, self.step_re, self.step_im, self.decay,
-                     self.taylor, self.expansion_step_m)
+        """The arrays of the local expansion as :func:`_fk_kernel_expansion` takes them (built once: only
+        ``amp`` may change, and it is passed apart)."""
+        if self._sea is None:
+            self._sea = FKSea(self.k, self.omega_e, self.phase, self.cos_b, self.sin_b, self.step_re, self.step_im,
+                              self.decay, self.taylor, self.expansion_step_m)
+        return self._sea
 
     def elevation(self, x, y, t: float) -> np.ndarray:
         """zeta (m) at points (x, y) of the moving frame at time t (s).

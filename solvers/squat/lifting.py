@@ -403,8 +403,8 @@ class LiftingSolver:
         S = np.empty((n, nw))
         D = np.empty((n, nw))
         share = db.green_share(part, offset_m, wall_near)._replace(skip_far_images=True)
-        _assemble(fx, np.full(n, -1), panel_set(*self._wake_arrays), np.ascontiguousarray(maps, dtype=float).reshape(-1, 4),
-                  False, db.far_ratio, share, S, D)
+        maps = np.ascontiguousarray(maps, dtype=float).reshape(-1, 4)
+        _assemble(fx, np.full(n, -1), panel_set(*self._wake_arrays), maps, False, db.far_ratio, share, S, D)
         return D @ self._strip_sum
 
     def kutta_block(self) -> _KuttaOwn:
