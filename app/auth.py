@@ -23,7 +23,7 @@ from starlette.concurrency import run_in_threadpool
 from sqlalchemy import or_, select
 from sqlalchemy.orm import Session
 
-from .models import ApiKey, Organisation, utcnow
+from .core.models import ApiKey, Organisation, utcnow
 from .problems import Problem
 
 KEY_PREFIX = "fw_"

@@ -22,7 +22,7 @@ from sqlalchemy import select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from .models import IdempotencyRecord
+from .core.models import IdempotencyRecord
 from .problems import validation_problem
 
 REPLAYED_HEADERS = ("Location",)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 
 from .problems import MEDIA_TYPE, Problem, problem_body
-from .settings import Settings
+from .core.settings import Settings
 
 
 class BodyLimitMiddleware:

@@ -1,7 +1,7 @@
 """The FastAPI application: ``create_app(settings=None)``.
 
 ``uvicorn --factory app.main:create_app`` (what ``fairway serve`` runs) builds
-it from the environment; tests pass their own :class:`~app.settings.Settings`.
+it from the environment; tests pass their own :class:`~app.core.settings.Settings`.
 The app does not migrate the database: ``fairway serve`` / ``fairway db
 upgrade`` call :func:`app.migrate.upgrade` first.
 """
@@ -13,11 +13,12 @@ from fastapi import FastAPI
 from fastapi_offline import FastAPIOffline
 from fastapi.openapi.utils import get_openapi
 
-from . import problems, upload_check
-from .db import database
+from . import problems
+from .core import upload_check
+from .core.db import database
 from .limits import BodyLimitMiddleware
 from .ratelimit import RateLimitMiddleware
-from .settings import Settings, load_settings
+from .core.settings import Settings, load_settings
 
 DESCRIPTION = """\
 Operational limits for ships: squat on an off-centre track in a canal

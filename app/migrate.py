@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .settings import load_settings
+from .core.settings import load_settings
 
 
 def alembic_config(database_url: str | None = None):

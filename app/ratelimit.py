@@ -28,7 +28,7 @@ import math
 import time
 
 from .problems import MEDIA_TYPE, Problem, problem_body
-from .settings import Settings
+from .core.settings import Settings
 
 log = logging.getLogger("fairway.api")
 

@@ -1,4 +1,4 @@
-"""The Celery application, configured from :mod:`app.settings`.
+"""The Celery application, configured from :mod:`app.core.settings`.
 
 Delivery guarantees (see ``docs/operations.md``):
 
@@ -7,11 +7,11 @@ Delivery guarantees (see ``docs/operations.md``):
   message back to the broker (brokers that support it: Redis).
 * ``worker_prefetch_multiplier = 1``: a worker process reserves one job at a
   time, so a long solve never holds other jobs hostage.
-* Time limits per message (``workers.dispatch.enqueue_job``): soft limit = the
+* Time limits per message (``app.core.dispatch.enqueue_job``): soft limit = the
   job's ``time_limit_s`` (the task marks the job failed), hard limit = soft +
-  :data:`HARD_LIMIT_GRACE_S` (the pool process is killed).
-* Redis ``visibility_timeout`` (:data:`VISIBILITY_TIMEOUT_S`) is longer than the
-  longest task the dispatcher accepts (:data:`LONGEST_TASK_S`), so Redis never
+  :data:`app.core.broker.HARD_LIMIT_GRACE_S` (the pool process is killed).
+* Redis ``visibility_timeout`` (:data:`app.core.broker.VISIBILITY_TIMEOUT_S`) is longer than the
+  longest task the dispatcher accepts (:data:`app.core.broker.LONGEST_TASK_S`), so Redis never
   re-delivers a message whose task is still running.
 
 None of this is what keeps jobs alive when a whole worker machine dies: the SQL
@@ -19,13 +19,8 @@ None of this is what keeps jobs alive when a whole worker machine dies: the SQL
 (:mod:`workers.reaper`) re-enqueues those whose heartbeat went stale, on any
 broker. Tasks are idempotent (claim by compare-and-set, results upserted).
 
-Brokers: ``FAIRWAY_BROKER_URL`` (e.g. ``redis://host:6379/0``); unset, the
-embedded server-less broker: kombu's SQLAlchemy transport on a SQLite file
-``<FAIRWAY_HOME>/broker.db`` (the measurements behind that choice are in
-``docs/operations.md``). Result backend (needed only for chords):
-``FAIRWAY_RESULT_BACKEND``; unset, Redis when the broker is Redis, else
-Celery's database backend on ``<FAIRWAY_HOME>/celery-results.db`` (SQLite) or
-the service database.
+Brokers and result backends: :mod:`app.core.broker` (the same configuration as the
+producer, :mod:`app.core.dispatch`).
 """
 from __future__ import annotations
 
@@ -35,84 +30,16 @@ import threading
 from celery import Celery
 from celery.signals import task_postrun, task_prerun, worker_process_init, worker_process_shutdown
 
-from app.settings import Settings
+from app.core.broker import celery_config
 
 from .config import WorkerSettings, load_worker_settings
-
-#: Longest time limit (s) a job may ask for; the dispatcher refuses more.
-LONGEST_TASK_S = 12 * 3600
-#: Seconds between the soft limit (task fails the job) and the hard limit (process killed).
-HARD_LIMIT_GRACE_S = 30
-#: Redis re-delivers an unacknowledged message after this long (s): must exceed LONGEST_TASK_S.
-VISIBILITY_TIMEOUT_S = LONGEST_TASK_S + 2 * 3600
-
-
-def embedded_broker_url(settings: Settings) -> str:
-    """The server-less broker: kombu's SQLAlchemy transport on SQLite in HOME."""
-    return f"sqla+sqlite:///{settings.home / 'broker.db'}"
-
-
-def broker_url(settings: Settings) -> str:
-    return settings.broker_url or embedded_broker_url(settings)
-
-
-def is_embedded(settings: Settings) -> bool:
-    return not settings.broker_url
-
-
-def result_backend_url(settings: Settings) -> str:
-    """Result backend URL (chords need one; Fairway's own job state is in SQL)."""
-    if settings.result_backend:
-        return settings.result_backend
-    b = broker_url(settings)
-    if b.startswith(("redis://", "rediss://")):
-        return b
-    db = settings.database_url_resolved
-    if db.startswith("sqlite"):
-        return f"db+sqlite:///{settings.home / 'celery-results.db'}"
-    return f"db+{db}"
-
-
-def transport_options(settings: Settings) -> dict:
-    b = broker_url(settings)
-    if b.startswith(("redis://", "rediss://")):
-        return {"visibility_timeout": VISIBILITY_TIMEOUT_S}
-    if b.startswith("sqla+sqlite"):
-        settings.home.mkdir(parents=True, exist_ok=True)
-        # The transport hands its options to create_engine() (so no ``polling_interval``:
-        # an idle worker polls every 1 s); give SQLite a busy timeout.
-        return {"connect_args": {"timeout": 30}}
-    return {}
 
 
 def make_celery(settings: WorkerSettings | None = None) -> Celery:
     """A Celery app for ``settings`` (default: from the environment)."""
     settings = settings or load_worker_settings()
     celery = Celery("fairway", include=["workers.tasks"])
-    celery.conf.update(
-        broker_url=broker_url(settings),
-        broker_transport_options=transport_options(settings),
-        broker_connection_retry_on_startup=True,
-        result_backend=result_backend_url(settings),
-        result_extended=False,
-        task_ignore_result=True,  # job state lives in SQL; chords opt in per task
-        task_acks_late=True,
-        task_reject_on_worker_lost=True,
-        task_acks_on_failure_or_timeout=True,
-        worker_prefetch_multiplier=1,
-        # Pool processes start as fresh interpreters: the worker's main process runs a
-        # reaper thread, and a fork while that thread holds a lock (SQLAlchemy,
-        # psycopg) leaves the child deadlocked on it.
-        worker_pool_start_method="spawn",
-        worker_cancel_long_running_tasks_on_connection_loss=True,
-        worker_hijack_root_logger=False,
-        task_default_queue=settings.queue,
-        task_serializer="json",
-        accept_content=["json"],
-        result_serializer="json",
-        timezone="UTC",
-        enable_utc=True,
-    )
+    celery.conf.update(celery_config(settings))
     return celery
 
 
@@ -126,7 +53,7 @@ def _fresh_connections(**_kwargs) -> None:  # pragma: no cover - runs in pool pr
     """
     import threading
 
-    from app import db
+    from app.core import db
 
     # The parent's reaper thread may have held the cache lock at the moment of
     # the fork: the child's copy would stay locked forever. Take a fresh one.
@@ -145,7 +72,7 @@ _beat = None
 def _start_worker_beat(**_kwargs) -> None:  # pragma: no cover - runs in pool processes
     """Announce this pool process in ``workers`` and keep its row beating."""
     global _beat
-    from app.db import database
+    from app.core.db import database
 
     from .liveness import WorkerBeat
     from .runner import worker_name

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from pydantic import Field, model_validator
 
-from app.settings import Settings
+from app.core.settings import Settings
 
 
 class WorkerSettings(Settings):

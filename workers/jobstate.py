@@ -37,8 +37,8 @@ from datetime import timedelta
 from sqlalchemy import and_, func, or_, select, update
 from sqlalchemy.engine import Connection
 
-from app.db import Database
-from app.models import Job, SquatOffsetResult, utcnow
+from app.core.db import Database
+from app.core.models import Job, SquatOffsetResult, utcnow
 
 jobs = Job.__table__
 offset_results = SquatOffsetResult.__table__
@@ -164,7 +164,7 @@ class Lease:
 
 def upsert(conn: Connection, values: dict) -> None:
     """INSERT ... ON CONFLICT (job_id, offset_index) DO UPDATE, on SQLite and PostgreSQL."""
-    from app.db import upsert as upsert_row
+    from app.core.db import upsert as upsert_row
 
     upsert_row(conn, offset_results, values, ["job_id", "offset_index"])
 

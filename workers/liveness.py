@@ -8,7 +8,7 @@ whose beat is older than ``FAIRWAY_HEARTBEAT_TIMEOUT_S`` is a dead process. The
 rows are in the service database, so this works on the embedded default
 (SQLite) and on PostgreSQL alike, whatever the broker.
 
-Readers: ``/healthz`` and the dashboard banner (:func:`census`), ``fairway
+Readers: ``/healthz`` and the dashboard banner (:func:`app.core.census.census`), ``fairway
 status`` (:func:`processes`), and the reaper, which tells a job that is only
 waiting in the queue from one whose worker died (:func:`held_by_dead`,
 :func:`queue_stalled`).
@@ -19,17 +19,16 @@ import logging
 import os
 import socket
 import threading
-from dataclasses import dataclass
-from datetime import datetime, timedelta
+from datetime import timedelta
 
 from sqlalchemy import delete, func, select
 
-from app.db import Database, upsert
-from app.models import WorkerProcess, utcnow
+from app.core.census import alive, workers
+from app.core.db import Database, upsert
+from app.core.models import utcnow
 
 log = logging.getLogger(__name__)
 
-workers = WorkerProcess.__table__
 
 #: Rows of processes dead this long are deleted by the reaper, s.
 FORGET_DEAD_AFTER_S = 24 * 3600
@@ -107,7 +106,7 @@ class WorkerBeat:
                         taken = conn.execute(select(func.count()).where(
                             workers.c.queue == self.queue, workers.c.host == host, workers.c.name != self.name,
                             workers.c.started_at >= started,
-                            _alive(2 * self.interval_s, utcnow()))).scalar()
+                            alive(2 * self.interval_s, utcnow()))).scalar()
                 except Exception:
                     taken = 0
                 if taken:
@@ -129,45 +128,6 @@ class WorkerBeat:
             log.warning("worker row %s not deleted", self.name, exc_info=True)
 
 
-@dataclass(frozen=True)
-class Census:
-    """Live pool processes of one queue, by state."""
-
-    warming: int = 0
-    idle: int = 0
-    busy: int = 0
-
-    @property
-    def alive(self) -> int:
-        return self.warming + self.idle + self.busy
-
-    @property
-    def status(self) -> str:
-        """``ok``; ``warming up`` (every live process compiling); ``degraded`` (none alive: jobs wait)."""
-        if self.alive == 0:
-            return "degraded"
-        if self.warming == self.alive:
-            return "warming up"
-        return "ok"
-
-
-def _alive(timeout_s: float, now: datetime):
-    return workers.c.beat_at >= now - timedelta(seconds=timeout_s)
-
-
-def census(db: Database, queue: str, timeout_s: float, conn=None) -> Census:
-    """How many live processes serve ``queue``, by state (on ``conn`` when given: a request's own
-    read connection, no second checkout)."""
-    query = select(workers.c.state, func.count()).where(
-        workers.c.queue == queue, _alive(timeout_s, utcnow())).group_by(workers.c.state)
-    if conn is not None:
-        rows = conn.execute(query).all()
-    else:
-        with db.engine.connect() as own:
-            rows = own.execute(query).all()
-    return Census(**{state: int(n) for state, n in rows})
-
-
 def processes(db: Database, timeout_s: float) -> list[dict]:
     """Every row, live ones first, with ``alive`` and ``beat_age_s`` (for ``fairway status``)."""
     now = utcnow()
@@ -183,7 +143,7 @@ def held_by_dead(db: Database, job_id: str, timeout_s: float) -> str | None:
     """The name of a dead process that was running a task of ``job_id``, or None."""
     with db.engine.connect() as conn:
         return conn.execute(select(workers.c.name).where(
-            workers.c.job_id == job_id, workers.c.state == "busy", ~_alive(timeout_s, utcnow())).limit(1)
+            workers.c.job_id == job_id, workers.c.state == "busy", ~alive(timeout_s, utcnow())).limit(1)
         ).scalar()
 
 
@@ -197,7 +157,7 @@ def queue_stalled(db: Database, queue: str, timeout_s: float, idle_for_s: float)
     now = utcnow()
     with db.engine.connect() as conn:
         live = conn.execute(select(workers.c.state, workers.c.state_since).where(
-            workers.c.queue == queue, _alive(timeout_s, now))).all()
+            workers.c.queue == queue, alive(timeout_s, now))).all()
     limit = now - timedelta(seconds=idle_for_s)
     return bool(live) and all(state == "idle" and since <= limit for state, since in live)
 

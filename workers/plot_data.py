@@ -1,5 +1,5 @@
 """What the figures need beyond the results, written by the workers into ``plot_data``
-(:class:`app.models.PlotDatum`, one row per (job, name), upserted: a re-run replaces it).
+(:class:`app.core.models.PlotDatum`, one row per (job, name), upserted: a re-run replaces it).
 
 Rows (each bounded; JSON numbers rounded to what a figure can show):
 
@@ -43,7 +43,7 @@ from typing import Any
 
 import numpy as np
 
-from app.models import PlotDatum
+from app.core.models import PlotDatum
 
 HISTORY_REALISATION = 0
 HISTORY_STEP_S = 0.5
@@ -145,7 +145,7 @@ def transit_clearance_payload(transit, evaluation: dict, max_cells: int = MAX_CL
 def upsert(conn, job_id: str, name: str, payload: dict) -> None:
     """INSERT ... ON CONFLICT (job_id, name) DO UPDATE on SQLite and PostgreSQL (``conn`` in a
     transaction the caller fences)."""
-    from app.models import utcnow
+    from app.core.models import utcnow
 
     from .jobstate import jsonable
     from .seakeeping import _upsert
@@ -158,7 +158,7 @@ def upsert(conn, job_id: str, name: str, payload: dict) -> None:
 
 def save_rows(lease, rows: dict[str, dict]) -> None:
     """Upsert ``rows`` ({name: payload}) in one transaction fenced by the job's lease."""
-    from app.models import utcnow
+    from app.core.models import utcnow
 
     with lease.db.engine.begin() as conn:
         lease._fenced_update(conn, heartbeat_at=utcnow())

@@ -50,7 +50,7 @@ def prune_embedded_broker(settings: WorkerSettings) -> int:
     """
     from sqlalchemy import create_engine, text
 
-    from .celery_app import embedded_broker_url
+    from app.core.broker import embedded_broker_url
 
     url = embedded_broker_url(settings).removeprefix("sqla+")
     engine = _broker_engines.get(url)
@@ -73,10 +73,10 @@ def idle_for_s(settings: WorkerSettings) -> float:
 
 def reap_once(settings: WorkerSettings | None = None) -> ReapReport:
     """One scan of the jobs table; returns the ids it acted on."""
-    from app.db import database
+    from app.core.broker import HARD_LIMIT_GRACE_S, is_embedded
+    from app.core.db import database
+    from app.core.dispatch import DispatchError, send
 
-    from .celery_app import HARD_LIMIT_GRACE_S, is_embedded
-    from .dispatch import DispatchError, send
     from .jobstate import redispatch_due, requeue_stale
     from .liveness import forget_dead
 

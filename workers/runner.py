@@ -76,8 +76,8 @@ def run_job(job_id: str, body: Body, *, task_id: str | None = None,
     from celery.exceptions import SoftTimeLimitExceeded
     from sqlalchemy import select
 
-    from app.db import database
-    from app.models import Job
+    from app.core.db import database
+    from app.core.models import Job
     from solvers.errors import InputError
 
     settings = settings or load_worker_settings()
@@ -132,9 +132,9 @@ def _give_back(lease: Lease, job_id: str) -> None:
     """Shutdown: release the job and send it again so that the next worker starts it at once."""
     from sqlalchemy import select
 
-    from app.models import Job
+    from app.core.models import Job
 
-    from .dispatch import DispatchError, send
+    from app.core.dispatch import DispatchError, send
 
     try:
         lease.release()

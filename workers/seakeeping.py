@@ -57,7 +57,7 @@ import logging
 import time
 from typing import Any
 
-from app.db import upsert as _upsert  # INSERT ... ON CONFLICT on SQLite and PostgreSQL
+from app.core.db import upsert as _upsert  # INSERT ... ON CONFLICT on SQLite and PostgreSQL
 
 from .runner import DETACHED, JobContext, JobFailure, internal_error
 
@@ -78,8 +78,8 @@ def job_campaign(db, settings, job_id: str):
     """The job's validated :class:`solvers.seakeeping.campaign.Campaign`, cached in this process."""
     campaign = _CAMPAIGNS.get(job_id)
     if campaign is None:
-        from app.campaigns import load_request
-        from app.models import Job
+        from app.core.campaigns import load_request
+        from app.core.models import Job
 
         with db.session() as session:
             job = session.get(Job, job_id)
@@ -104,7 +104,7 @@ def stored_keys(db, job_id: str) -> set[tuple[int, int]]:
     row of another version (a job resumed after an upgrade) counts as missing and is recomputed."""
     from sqlalchemy import select
 
-    from app.models import CampaignRealisation as R
+    from app.core.models import CampaignRealisation as R
 
     with db.engine.connect() as conn:
         rows = conn.execute(select(R.cell_index, R.realisation_index)
@@ -124,7 +124,7 @@ def save_realisation(lease, cell_index: int, realisation_index: int, seed, recor
     the job's progress to the rows stored, in one transaction fenced by the lease."""
     from sqlalchemy import func, select
 
-    from app.models import CampaignRealisation, utcnow
+    from app.core.models import CampaignRealisation, utcnow
 
     from . import plot_data
     from .jobstate import jsonable
@@ -142,7 +142,9 @@ def save_realisation(lease, cell_index: int, realisation_index: int, seed, recor
 
 
 def _realisation_signature(job_id: str, lease, cell_index: int, realisation_index: int, soft_s: int):
-    from .celery_app import HARD_LIMIT_GRACE_S, QUEUE, app
+    from app.core.broker import HARD_LIMIT_GRACE_S
+
+    from .celery_app import QUEUE, app
 
     return app.signature(REALISATION_TASK,
                          args=[job_id, lease.attempt, lease.worker, cell_index, realisation_index, soft_s],
@@ -153,7 +155,7 @@ def send_round(lease, campaign, settings, missing: list[tuple[int, int]], round_
     """Send one chord: a task per missing realisation, then :func:`aggregate` (round ``round_``)."""
     from celery import chord
 
-    from app.campaigns import realisation_time_limit_s
+    from app.core.campaigns import realisation_time_limit_s
 
     from .celery_app import QUEUE, app
 
@@ -173,7 +175,7 @@ def send_round(lease, campaign, settings, missing: list[tuple[int, int]], round_
 def _job_time_limit_s(lease) -> int:
     from sqlalchemy import select
 
-    from app.models import Job
+    from app.core.models import Job
 
     with lease.db.engine.connect() as conn:
         return int(conn.execute(select(Job.time_limit_s).where(Job.id == lease.job_id)).scalar_one())
@@ -184,7 +186,7 @@ def summarise(lease, campaign) -> dict[str, Any]:
     all of this engine version (JobFailure otherwise: never pooled across versions)."""
     from sqlalchemy import select
 
-    from app.models import CampaignCell, CampaignRealisation as R, utcnow
+    from app.core.models import CampaignCell, CampaignRealisation as R, utcnow
     from solvers.seakeeping.version import engine_version
     from solvers.stats.campaign import campaign_limits, summarise_cell, table1_matrices
 
@@ -227,7 +229,7 @@ def summarise(lease, campaign) -> dict[str, Any]:
 
 
 def _api_reason(exc) -> str:
-    from app.vessels import api_field
+    from app.core.vessels import api_field
 
     return f"input error: {api_field(exc.field)}: {exc.rule}"
 
@@ -236,7 +238,7 @@ def _api_reason(exc) -> str:
 
 def run(ctx: JobContext):
     """Coordinator: check the campaign, warm the hydrodynamic cache, send the chord (module docstring)."""
-    from app.db import database
+    from app.core.db import database
     from solvers.errors import InputError
 
     db = database(ctx.settings)
@@ -244,7 +246,7 @@ def run(ctx: JobContext):
     try:
         campaign = job_campaign(db, ctx.settings, ctx.job_id)
     except InputError as exc:
-        from app.vessels import api_field
+        from app.core.vessels import api_field
 
         raise InputError(api_field(exc.field), exc.rule) from exc
     total = campaign.n_realisations
@@ -262,7 +264,7 @@ def run(ctx: JobContext):
 def _warm_hydrodynamics(ctx: JobContext, campaign, missing) -> None:
     """Build the model of each loading still to run once, so that its hydrodynamic database is on disk
     before the realisation tasks (in other processes) need it."""
-    from app.campaigns import cache_dir
+    from app.core.campaigns import cache_dir
     from solvers.seakeeping.campaign import _model_for
 
     kgs = sorted({campaign.cell(c).kg_m for c, _ in missing})
@@ -280,8 +282,8 @@ def run_realisation(job_id: str, attempt: int, worker: str, cell_index: int, rea
     from celery.exceptions import SoftTimeLimitExceeded
     from sqlalchemy.exc import SQLAlchemyError
 
-    from app.campaigns import cache_dir
-    from app.db import database
+    from app.core.campaigns import cache_dir
+    from app.core.db import database
     from solvers.errors import InputError
     from solvers.seakeeping.campaign import RAMP_S, run_campaign_realisation
 
@@ -366,7 +368,7 @@ def _wait(lease, outcome: str) -> str:
 
 def aggregate(job_id: str, attempt: int, worker: str, round_: int) -> str:
     """Chord callback: finish the campaign, or send the missing realisations again (module docstring)."""
-    from app.db import database
+    from app.core.db import database
     from solvers.errors import InputError
 
     from .config import load_worker_settings

@@ -2,7 +2,7 @@
 
 The request is what the API stored (``app.schemas.squat.SquatStudyRequest``
 dumped as JSON, plus ``vessel_ref``: ``{"catalogue": name}`` or ``{"id": id}``),
-the vessel is loaded by ``app.vessels.load_job_vessel``. The solver reports progress after
+the vessel is loaded by ``app.core.vessels.load_job_vessel``. The solver reports progress after
 each offset; each offset's result is upserted into ``squat_offset_results``
 (key (job_id, offset_index), so a re-run after a lost worker replaces rows
 instead of adding them). The panels and each offset's pressure coefficient go
@@ -25,11 +25,11 @@ FINITE_RESULTS = ("F1_N", "F2_N", "F3_N", "F4_Nm", "F5_Nm", "F6_Nm", "sinkage_m"
 
 
 def resolve_vessel(ctx: JobContext):
-    """The loaded vessel the request names (``app.vessels.load_job_vessel``: a catalogue
+    """The loaded vessel the request names (``app.core.vessels.load_job_vessel``: a catalogue
     vessel, or the organisation's own vessel with its uploaded mesh)."""
-    from app.db import database
-    from app.models import Job
-    from app.vessels import load_job_vessel
+    from app.core.db import database
+    from app.core.models import Job
+    from app.core.vessels import load_job_vessel
 
     with database(ctx.settings).session() as session:
         job = session.get(Job, ctx.job_id)
@@ -66,7 +66,7 @@ def run(ctx: JobContext) -> dict[str, Any]:
     try:  # panels for the pressure figure (free-surface and lifting studies give none: no pressure figure)
         answer = run_squat_study(**kwargs, progress=ctx.progress, include_panels=True)
     except InputError as exc:  # name the field as the request does (offsets_m.2, speeds_m_s.0)
-        from app.vessels import api_field
+        from app.core.vessels import api_field
 
         raise InputError(api_field(exc.field), exc.rule) from exc
     results = answer.get("results")

@@ -1,6 +1,6 @@
 """Celery tasks: thin wrappers, one per job kind, around :func:`workers.runner.run_job`.
 
-Time limits come with each message (``workers.dispatch``); acks are late and a
+Time limits come with each message (``app.core.dispatch``); acks are late and a
 lost pool process rejects its message (``workers.celery_app``). Tasks never
 raise for a job's own failure: the outcome is in the ``jobs`` row.
 """

@@ -1,7 +1,7 @@
 """Body of a transit-plan job: the stored request -> ``solvers.transit.TransitPlan``.
 
-The request is the definition the API accepted (``app.transits``) with
-``vessel_ref``; :func:`app.transits.transit_source` turns it back into what
+The request is the definition the API accepted (``app.core.transits``) with
+``vessel_ref``; :func:`app.core.transits.transit_source` turns it back into what
 the library loads. Every per-leg solve is cached under
 ``FAIRWAY_HOME/cache/transit`` (shared with ``fairway transit`` and the
 other workers), so a re-run after a lost worker, or another plan with another
@@ -23,10 +23,10 @@ from .runner import JobContext
 
 
 def solver_source(ctx: JobContext) -> dict[str, Any]:
-    """The definition ``load_transit`` takes, the vessel resolved (``app.transits.transit_source``)."""
-    from app.db import database
-    from app.models import Job
-    from app.transits import transit_source
+    """The definition ``load_transit`` takes, the vessel resolved (``app.core.transits.transit_source``)."""
+    from app.core.db import database
+    from app.core.models import Job
+    from app.core.transits import transit_source
 
     with database(ctx.settings).session() as session:
         job = session.get(Job, ctx.job_id)
@@ -46,7 +46,7 @@ def run(ctx: JobContext) -> dict[str, Any]:
     """Solve the plan's legs (or read them from the cache), evaluate every departure, store them."""
     import time
 
-    from app.transits import cache_dir
+    from app.core.transits import cache_dir
     from solvers.transit import TransitPlan
 
     from .plot_data import transit_clearance_payload
@@ -58,7 +58,7 @@ def run(ctx: JobContext) -> dict[str, Any]:
                            legs_progress=ctx.progress)
         answer = plan.result()
     except InputError as exc:  # name the field as the request does (route.2.speed_m_s)
-        from app.vessels import api_field
+        from app.core.vessels import api_field
 
         raise InputError(api_field(exc.field), exc.rule) from exc
     answer["timings_s"]["total"] = time.perf_counter() - t0
@@ -85,7 +85,7 @@ def save(ctx: JobContext, departures: list[dict], clearance: dict) -> None:
     """Replace the job's departure rows and its clearance row, fenced by the lease."""
     from sqlalchemy import delete
 
-    from app.models import PlotDatum, TransitDeparture, utcnow
+    from app.core.models import PlotDatum, TransitDeparture, utcnow
 
     from .jobstate import jsonable
     from .plot_data import upsert

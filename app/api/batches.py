@@ -7,12 +7,13 @@ from fastapi import APIRouter, Depends, Request
 from pydantic import ValidationError
 from sqlalchemy.orm import Session
 
-from .. import campaigns, idempotency, jobs, transits
-from ..models import Batch, utcnow
+from .. import idempotency
+from ..core import campaigns, jobs, transits
+from ..core.models import Batch, utcnow
 from ..problems import Problem, field_errors, responses, validation_problem
 from ..schemas.batches import BatchCreated, BatchOut, BatchRequest
 from ..schemas.squat import SquatStudyRequest
-from ..settings import Settings
+from ..core.settings import Settings
 from .deps import Principal, current_principal, get_session, get_settings, idempotency_key
 
 router = APIRouter(prefix="/v1/batches", tags=["batches"])

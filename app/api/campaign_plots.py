@@ -24,8 +24,8 @@ from fastapi.responses import Response
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
-from .. import campaigns, jobs
-from ..models import CampaignCell, CampaignRealisation, Job, PlotDatum
+from ..core import campaigns, jobs
+from ..core.models import CampaignCell, CampaignRealisation, Job, PlotDatum
 from ..plots import FORMATS, MEDIA_TYPES
 from ..plots.seakeeping import polar_data, table1_data, time_history_data, weibull_data
 from ..problems import Problem, responses

@@ -8,7 +8,7 @@ from fastapi import Depends, Header, Query, Request
 
 from ..auth import Principal, current_principal, get_session
 from ..problems import validation_problem
-from ..settings import Settings
+from ..core.settings import Settings
 
 __all__ = ["Principal", "current_principal", "get_session", "get_settings", "page_size", "idempotency_key"]
 

@@ -3,7 +3,7 @@
 A 200 also says whether jobs can run: ``status`` is ``ok``, ``warming up``
 (every live worker process is still compiling the kernels: jobs wait a little)
 or ``degraded`` (no live worker: jobs wait until one starts), with the
-``workers`` census from their heartbeat rows (``workers.liveness``). The API
+``workers`` census from their heartbeat rows (``app.core.census``). The API
 itself is healthy in all three, so a liveness probe keeps it running.
 """
 from __future__ import annotations
@@ -36,14 +36,14 @@ _broker_last: tuple[float, bool] | None = None  # (time.monotonic() when the las
 
 
 def broker_ok() -> bool:
-    """``workers.dispatch.broker_ok()``; a missing or failing check counts as down.
+    """``app.core.dispatch.broker_ok()``; a missing or failing check counts as down.
 
     One check at a time per process, and callers that waited for a check begun after they
     arrived take its answer (a burst of probes costs one or two checks; a lone call always
     checks afresh), so probes never multiply broker connections. Each check opens one (on
     the embedded broker, a session of kombu's SQLAlchemy transport holding a pooled
     connection); twice in an in-process benchmark with 10 concurrent callers, before this
-    and the session close in ``workers.dispatch.broker_ok``, that pool (15 connections) was
+    and the session close in ``app.core.dispatch.broker_ok``, that pool (15 connections) was
     exhausted: ``/healthz`` waited 30 s and answered 503 on a healthy service. Not
     reproduced since (with or without either change), cause not established."""
     global _broker_last
@@ -52,7 +52,7 @@ def broker_ok() -> bool:
         if _broker_last is not None and _broker_last[0] >= arrived:
             return _broker_last[1]
         began = time.monotonic()
-        from workers.dispatch import broker_ok as check
+        from ..core.dispatch import broker_ok as check
 
         try:
             ok = bool(check())
@@ -64,9 +64,9 @@ def broker_ok() -> bool:
 
 
 def workers_census(request: Request, conn=None):
-    """The live worker processes of this service's queue (``workers.liveness.census``; on ``conn``,
+    """The live worker processes of this service's queue (``app.core.census.census``; on ``conn``,
     a request's own connection, when given)."""
-    from workers.liveness import census
+    from ..core.census import census
 
     settings = request.app.state.settings
     return census(request.app.state.db, settings.queue, settings.heartbeat_timeout_s, conn)

@@ -10,9 +10,9 @@ from sqlalchemy import and_
 from sqlalchemy.orm import Session, joinedload
 from starlette.concurrency import run_in_threadpool
 
-from .. import jobs
+from ..core import jobs
 from ..auth import api_key_header, authenticate, authenticate_with
-from ..models import ApiKey, Job
+from ..core.models import ApiKey, Job
 from ..problems import responses, validation_problem
 from ..schemas.common import JobOut, JobPage, JobStatus
 from .deps import page_size

@@ -4,7 +4,7 @@ from __future__ import annotations
 from fastapi import APIRouter, Depends
 from sqlalchemy.orm import Session
 
-from .. import jobs
+from ..core import jobs
 from ..problems import responses
 from ..schemas.common import JobOut
 from .deps import Principal, current_principal, get_session

@@ -22,8 +22,8 @@ from fastapi import APIRouter, Depends, Query
 from fastapi.responses import Response
 from sqlalchemy.orm import Session
 
-from .. import jobs
-from ..models import PlotDatum
+from ..core import jobs
+from ..core.models import PlotDatum
 from ..plots import FORMATS, MEDIA_TYPES
 from ..plots.squat import DATA, free_surface_data, pressure_data
 from ..problems import Problem, responses

@@ -4,11 +4,11 @@ from __future__ import annotations
 from fastapi import APIRouter, Depends, Request
 from sqlalchemy.orm import Session
 
-from .. import jobs
+from ..core import jobs
 from ..problems import responses
 from ..schemas.common import JobCreated
 from ..schemas.squat import SquatStudyRequest
-from ..settings import Settings
+from ..core.settings import Settings
 from .deps import Principal, current_principal, get_session, get_settings, idempotency_key
 from .job_views import accept_job, add_job_views
 

@@ -22,11 +22,11 @@ from fastapi import APIRouter, Body, Depends, Query, Request
 from fastapi.responses import Response
 from sqlalchemy.orm import Session
 
-from .. import jobs, transits
+from ..core import jobs, transits
 from ..problems import responses
 from ..schemas.common import JobCreated, JobOut
 from ..schemas.transits import EXAMPLE_TRANSIT, TRANSIT_BODY_DOC, TransitDeparturePage
-from ..settings import Settings
+from ..core.settings import Settings
 from .deps import Principal, current_principal, get_session, get_settings, idempotency_key, page_size
 from .job_views import accept_job, add_job_views
 

@@ -17,8 +17,8 @@ from fastapi import APIRouter, Depends
 from fastapi.responses import Response
 from sqlalchemy.orm import Session
 
-from .. import transits
-from ..models import PlotDatum
+from ..core import transits
+from ..core.models import PlotDatum
 from ..plots import FORMATS, MEDIA_TYPES
 from ..plots.transit import clearance_data, p_touch_data
 from ..problems import Problem, responses

@@ -8,10 +8,11 @@ from fastapi import APIRouter, Depends, Query, Request
 from fastapi.concurrency import run_in_threadpool
 from sqlalchemy.orm import Session
 
-from .. import idempotency, vessels
+from .. import idempotency
+from ..core import vessels
 from ..problems import JSON_HINT, Problem, not_json_rule, responses, validation_problem
 from ..schemas.vessels import CatalogueList, VesselOut, VesselPage
-from ..settings import Settings
+from ..core.settings import Settings
 from .deps import Principal, current_principal, get_session, get_settings, idempotency_key, page_size
 
 router = APIRouter(tags=["vessels"])

@@ -28,9 +28,9 @@ def register(subparsers) -> None:
 
 
 def _session():
-    from ..db import session_scope
+    from ..core.db import session_scope
     from ..migrate import upgrade
-    from ..settings import load_settings
+    from ..core.settings import load_settings
 
     settings = load_settings()
     upgrade(settings.database_url_resolved)
@@ -66,7 +66,7 @@ def _revoke(args: argparse.Namespace) -> int:
 def _list(args: argparse.Namespace) -> int:
     from sqlalchemy import select
 
-    from ..models import ApiKey, Organisation
+    from ..core.models import ApiKey, Organisation
 
     with _session() as session:
         q = select(ApiKey, Organisation.name).join(Organisation).order_by(ApiKey.created_at)

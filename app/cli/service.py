@@ -182,9 +182,10 @@ def cmd_status(args) -> int:
     """Print the census and every worker process row, and the queued / running jobs."""
     from sqlalchemy import func, select
 
-    from app.db import database
-    from app.models import Job
-    from workers.liveness import census, processes
+    from app.core.census import census
+    from app.core.db import database
+    from app.core.models import Job
+    from workers.liveness import processes
 
     settings = _settings()
     db = database(settings)
@@ -254,7 +255,7 @@ def _starting_row(settings):
     Celery says the worker is ready and a pool process has its own row (``stop_when_replaced``)."""
     from celery.signals import worker_ready
 
-    from app.db import database
+    from app.core.db import database
     from workers.liveness import WorkerBeat
     from workers.runner import worker_name
 
@@ -388,7 +389,7 @@ class WorkerSupervisor:
 
 
 def _warm_api_checks() -> None:
-    """The API checks a squat study's vessel and canal with the solver (``app.vessels.squat_solver_checks``):
+    """The API checks a squat study's vessel and canal with the solver (``app.core.vessels.squat_solver_checks``):
     compile those hull kernels now, in a thread, rather than in the first submission (47.6 s on a fresh
     install, docs/performance.md). From the cache: about a second."""
     import threading

@@ -1,7 +1,7 @@
 """Figures of a seakeeping campaign: time histories, the Weibull fit of water on deck, the
 Table-1 heat map and the polar diagram of safe headings.
 
-Inputs are what the service stores (``app.models``): a cell's summary
+Inputs are what the service stores (``app.core.models``): a cell's summary
 (``campaign_cells.summary``, :func:`solvers.stats.campaign.summarise_cell`),
 the water-volume maxima of its realisations (``campaign_realisations.record
 ["water_maxima_m3"]``), realisation 0's downsampled time history

@@ -423,7 +423,7 @@ def stored_cell(info, ts) -> tuple[dict, list, dict]:
     """(cell summary, water-volume maxima, time-history row) of a saved case as the service stores
     them for its campaign cell: ``solvers.stats.campaign.summarise_cell`` of the case's record (the
     campaign record is ``cell_index`` + the statistics block, ``run_campaign_realisation``) with the
-    coordinates first (``app.campaigns.cell_out``), the record's ``water_maxima_m3``, and
+    coordinates first (``app.core.campaigns.cell_out``), the record's ``water_maxima_m3``, and
     ``workers.plot_data.time_history_payload`` of the saved 0.1-s history (the worker subsamples the
     full-rate record to the same 0.5-s instants)."""
     from types import SimpleNamespace

@@ -305,7 +305,7 @@ def stored_study(study: dict, offsets_m, mesh: str) -> tuple[dict, dict, dict, d
     """(request, result, squat-panels row, {offset index: squat-cp row}) of ``study`` (a
     ``run_squat_study(..., include_panels=True)`` answer) as the API hands them to ``app.plots.squat``:
     the request the API stores, ``workers.squat.run``'s result (the answer without ``results`` and
-    ``panels``) with the per-offset rows as ``offsets`` (``app.jobs.job_out``), and the plot-data rows of
+    ``panels``) with the per-offset rows as ``offsets`` (``app.core.jobs.job_out``), and the plot-data rows of
     ``workers.plot_data.squat_panel_rows`` on the worker's own panelling (``wetted_panels``)."""
     from solvers.hull.vessel import load_vessel
     from workers.plot_data import SQUAT_PANELS, squat_cp_name, squat_panel_rows, wetted_panels

@@ -18,9 +18,9 @@ BOUND_S = 5.0  # generous on a shared 2-core CI machine; each case takes millise
 
 @pytest.fixture(scope="module", autouse=True)
 def _mesh_checker_started():
-    """The bound is on refusing a file, not on starting the mesh-checking process (app/upload_check.py),
+    """The bound is on refusing a file, not on starting the mesh-checking process (app/core/upload_check.py),
     which the app starts when it is created: wait for it once."""
-    from app import upload_check
+    from app.core import upload_check
 
     assert upload_check.warm().result(timeout=300)
 
@@ -110,7 +110,7 @@ def test_deeply_nested_definition_part_is_a_422(service):
 
 
 def test_nested_within_parser_depth_is_refused_by_the_definition_depth_limit(service):
-    from app.vessels import MAX_DEFINITION_DEPTH
+    from app.core.vessels import MAX_DEFINITION_DEPTH
 
     d = dict(BARGE, hull={"parametric": "container", "x": json.loads("[" * 200 + "]" * 200)})
     r = service.client.post("/v1/vessels", json=d, headers=service.h())
@@ -272,7 +272,7 @@ HUGE_SECTION = [[-1e300, 0], [0, -1e300], [1e300, 0]]
 @pytest.fixture
 def real_solver(monkeypatch):
     """The real catalogue and the squat solver's input checks (the shared fixture turns them off)."""
-    from app import vessels
+    from app.core import vessels
     from tests.service import _api_support
 
     monkeypatch.setattr(vessels, "catalogue_names", _api_support.REAL_CATALOGUE_NAMES)
@@ -460,7 +460,7 @@ def test_successful_uploads_name_no_server_path(service, tmp_path):
 
 
 def test_a_catalogue_vessel_without_hull_data_names_no_server_path(service, monkeypatch, tmp_path):
-    from app import vessels
+    from app.core import vessels
 
     monkeypatch.setenv("FAIRWAY_HULL_DATA", str(tmp_path / "nowhere"))
     vessels._catalogue_entry.cache_clear()
@@ -669,7 +669,7 @@ def test_an_upload_is_checked_outside_the_api_process(service, tmp_path):
 
 @pytest.mark.parametrize("limit", ["memory", "time"])
 def test_an_upload_over_the_checking_limits_is_a_422_and_the_next_one_works(service, tmp_path, monkeypatch, limit):
-    from app import upload_check
+    from app.core import upload_check
 
     stl = _barge_stl(tmp_path)
     upload_check.reset()

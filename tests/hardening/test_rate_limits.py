@@ -11,7 +11,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 from app.main import create_app
-from app.settings import Settings
+from app.core.settings import Settings
 from tests.conftest import require
 from tests.service._api_support import service  # noqa: F401  (fixture)
 

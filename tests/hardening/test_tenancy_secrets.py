@@ -10,8 +10,8 @@ import re
 import pytest
 from sqlalchemy import update
 
-from app.db import session_scope
-from app.models import Job
+from app.core.db import session_scope
+from app.core.models import Job
 from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
 
 from tests.hardening.test_solver_properties import MEGA_JUMBO

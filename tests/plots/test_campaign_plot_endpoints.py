@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 from sqlalchemy import update
 
-from app.db import session_scope
-from app.models import CampaignCell, CampaignRealisation, Job, PlotDatum, utcnow
+from app.core.db import session_scope
+from app.core.models import CampaignCell, CampaignRealisation, Job, PlotDatum, utcnow
 from tests.plots._campaign import BODY, WET_CELL, tiny_campaign
 from tests.service._api_support import assert_problem, service  # noqa: F401  (fixture)
 

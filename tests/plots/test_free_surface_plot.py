@@ -6,8 +6,8 @@ from __future__ import annotations
 import pytest
 from sqlalchemy import update
 
-from app.db import session_scope
-from app.models import Job, SquatOffsetResult, utcnow
+from app.core.db import session_scope
+from app.core.models import Job, SquatOffsetResult, utcnow
 from app.plots import render
 from app.plots.figure import PlotUnavailable
 from app.plots.squat import (allowable_speed_data, free_surface_data, free_surface_figure, side_force_data,

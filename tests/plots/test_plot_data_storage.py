@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 from sqlalchemy import select
 
-from app.models import CampaignRealisation, Job, PlotDatum
+from app.core.models import CampaignRealisation, Job, PlotDatum
 from app.plots.squat import pressure_data
 from tests.service.test_campaign_workers import db, running_campaign, task  # noqa: F401  (fixture)
 
@@ -17,7 +17,7 @@ def plot_rows(db, job_id) -> dict[str, dict]:
 
 
 def test_squat_worker_stores_panels_and_cp_per_offset_outside_the_result(db):
-    from app.models import Organisation, utcnow
+    from app.core.models import Organisation, utcnow
     from workers import squat
     from workers.config import load_worker_settings
     from workers.runner import run_job

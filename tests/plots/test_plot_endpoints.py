@@ -9,8 +9,8 @@ import json
 import pytest
 from sqlalchemy import update
 
-from app.db import session_scope
-from app.models import Job, SquatOffsetResult, utcnow
+from app.core.db import session_scope
+from app.core.models import Job, SquatOffsetResult, utcnow
 from tests.plots._study import study as synthetic_study
 from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
 

@@ -8,8 +8,8 @@ import functools
 import numpy as np
 import pytest
 
-from app.db import session_scope
-from app.models import PlotDatum
+from app.core.db import session_scope
+from app.core.models import PlotDatum
 from app.plots.figure import PlotUnavailable
 from app.plots.squat import CP_PERCENTILES, FAIRWAY, pressure_data
 from solvers.errors import InputError

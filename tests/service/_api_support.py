@@ -1,5 +1,5 @@
 """Fixtures for the API tests: a migrated temporary SQLite database, two organisations
-with keys, a TestClient, and a fake ``workers.dispatch`` recording enqueued jobs
+with keys, a TestClient, and a fake ``app.core.dispatch`` recording enqueued jobs
 (no broker, no worker)."""
 from __future__ import annotations
 
@@ -34,7 +34,7 @@ class FakeDispatch:
     fail_enqueue: bool = False
 
     def module(self) -> types.ModuleType:
-        mod = types.ModuleType("workers.dispatch")
+        mod = types.ModuleType("app.core.dispatch")
 
         def enqueue_job(job_id: str, kind: str, time_limit_s: int) -> None:
             if self.fail_enqueue:
@@ -42,7 +42,7 @@ class FakeDispatch:
             self.enqueued.append((job_id, kind, time_limit_s))
 
         mod.enqueue_job = enqueue_job
-        mod.revoke_job = self.cancelled.append  # workers.dispatch.revoke_job: revoke the Celery task
+        mod.revoke_job = self.cancelled.append  # app.core.dispatch.revoke_job: revoke the Celery task
         mod.broker_ok = lambda: self.broker_up
         return mod
 
@@ -59,8 +59,8 @@ class Service:
 
 
 CATALOGUE = ["dtc", "fishing-24", "mega-jumbo"]
-REAL_CATALOGUE_NAMES = None  # app.vessels.catalogue_names before the fixture replaces it
-REAL_SOLVER_CHECKS = None  # app.vessels.squat_solver_checks, likewise
+REAL_CATALOGUE_NAMES = None  # app.core.vessels.catalogue_names before the fixture replaces it
+REAL_SOLVER_CHECKS = None  # app.core.vessels.squat_solver_checks, likewise
 
 
 @contextmanager
@@ -69,11 +69,11 @@ def make_service(home: Path, monkeypatch, database_url: str | None = None, templ
     (already migrated by the caller)."""
     from fastapi.testclient import TestClient
 
-    from app import vessels
+    from app.core import vessels
     from app.auth import create_key
-    from app.db import dispose_all, session_scope
+    from app.core.db import dispose_all, session_scope
     from app.main import create_app
-    from app.settings import Settings
+    from app.core.settings import Settings
 
     home.mkdir(parents=True, exist_ok=True)
     if database_url is None:
@@ -83,7 +83,7 @@ def make_service(home: Path, monkeypatch, database_url: str | None = None, templ
     settings = Settings(home=home, database_url=database_url, max_offsets=8, max_batch_size=5, max_page_size=10,
                         max_body_bytes=64 * 1024, max_upload_bytes=256 * 1024, **TEST_RATE_LIMITS)
     fake = FakeDispatch()
-    monkeypatch.setitem(sys.modules, "workers.dispatch", fake.module())
+    monkeypatch.setitem(sys.modules, "app.core.dispatch", fake.module())
     # API semantics are tested against a fixed catalogue list; the real vessel
     # library is exercised in test_api_vessels.py.
     # The solver's input checks need real vessels: off here, on in test_api_vessels.py.

@@ -241,7 +241,7 @@ def offset_rows(env: dict[str, str], job_id: str) -> list[tuple[int, float]]:
     """(offset_index, offset_m) of the job's stored results, straight from the database."""
     from sqlalchemy import text
 
-    from app.db import make_engine
+    from app.core.db import make_engine
 
     url = env.get("FAIRWAY_DATABASE_URL") or f"sqlite:///{env['FAIRWAY_HOME']}/fairway.db"
     engine = make_engine(url)

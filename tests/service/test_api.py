@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 from sqlalchemy import update
 
-from app.db import session_scope
-from app.models import Job, SquatOffsetResult, utcnow
+from app.core.db import session_scope
+from app.core.models import Job, SquatOffsetResult, utcnow
 from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
 
 
@@ -118,7 +118,7 @@ def test_one_name_for_the_required_clearance_and_the_clis_mesh_default(service):
 
 
 def test_solver_input_error_maps_to_422(service, monkeypatch):
-    from app import vessels
+    from app.core import vessels
     from solvers.errors import InputError
 
     def check(*args):
@@ -317,21 +317,20 @@ def test_cancel_queued_running_and_finished(service):
 
 
 def _real_dispatch(monkeypatch, broker_url: str):
-    """The real ``workers.dispatch`` in place of the fixture's fake, its Celery app on ``broker_url``."""
+    """The real ``app.core.dispatch`` in place of the fixture's fake, its producer on ``broker_url``."""
     import importlib
     import sys
 
     from celery import Celery
 
-    import workers
-    from workers import celery_app
+    import app.core
 
-    monkeypatch.delitem(sys.modules, "workers.dispatch")
-    monkeypatch.setattr(workers, "dispatch", None, raising=False)  # the import below rebinds it: undone after
-    importlib.import_module("workers.dispatch")
-    app = Celery("fairway-test", broker=broker_url, set_as_current=False)
-    monkeypatch.setattr(celery_app, "app", app)
-    return app
+    monkeypatch.delitem(sys.modules, "app.core.dispatch")
+    monkeypatch.setattr(app.core, "dispatch", None, raising=False)  # the import below rebinds it: undone after
+    dispatch = importlib.import_module("app.core.dispatch")
+    producer = Celery("fairway-test", broker=broker_url, set_as_current=False)
+    monkeypatch.setattr(dispatch, "_producer", producer)
+    return producer
 
 
 def test_cancel_revokes_the_jobs_celery_task(service, monkeypatch):
@@ -340,7 +339,7 @@ def test_cancel_revokes_the_jobs_celery_task(service, monkeypatch):
     revoked = []
     monkeypatch.setattr(app.control, "revoke", lambda task_id, **kw: revoked.append(task_id))
     assert service.client.post(f"/v1/jobs/{job_id}/cancel", headers=service.h()).json()["status"] == "cancelled"
-    assert revoked == [job_id]  # the task id workers.dispatch.send gives the job's messages
+    assert revoked == [job_id]  # the task id app.core.dispatch.send gives the job's messages
 
 
 def test_cancel_stands_when_the_revoke_fails(service, monkeypatch, caplog):
@@ -363,7 +362,7 @@ def test_healthz(service):
     assert r.json()["status"] == "degraded" and r.json()["workers"]["alive"] == 0
     from workers.liveness import WorkerBeat
 
-    from app.db import database
+    from app.core.db import database
 
     WorkerBeat(database(service.settings), "h:1", service.settings.queue, 1.0).set("warming")
     assert service.client.get("/healthz").json()["status"] == "warming up"
@@ -387,7 +386,7 @@ def test_openapi_declares_problem_answers(service):
 
 
 def test_unexpected_error_is_500_problem_without_internals(service, monkeypatch):
-    from app import jobs
+    from app.core import jobs
 
     def boom(*a, **k):
         raise RuntimeError("secret internal state")
@@ -420,8 +419,8 @@ def test_idempotency_race_loser_replays_winner(service):
     from sqlalchemy import func, select
 
     from app import idempotency
-    from app.db import database
-    from app.models import Batch
+    from app.core.db import database
+    from app.core.models import Batch
 
     db = database(service.settings)
     org_id = _org_id(service)
@@ -449,7 +448,7 @@ def test_idempotency_race_loser_replays_winner(service):
 def _org_id(service) -> str:
     from sqlalchemy import select
 
-    from app.models import Organisation
+    from app.core.models import Organisation
 
     with session_scope(service.settings) as s:
         return s.scalar(select(Organisation.id).where(Organisation.name == "alpha"))

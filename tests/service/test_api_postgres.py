@@ -11,7 +11,7 @@ import uuid
 import pytest
 from sqlalchemy import text
 
-from app.db import make_engine
+from app.core.db import make_engine
 from app.migrate import upgrade
 from tests.conftest import require
 from tests.service import test_api

@@ -9,8 +9,8 @@ from sqlalchemy import select
 
 from app.cli import CLIError
 from app.cli.submit import ProgressBar, read_requests, run
-from app.db import session_scope
-from app.models import Job, SquatOffsetResult, utcnow
+from app.core.db import session_scope
+from app.core.models import Job, SquatOffsetResult, utcnow
 from tests.service._api_support import service, study  # noqa: F401  (fixture)
 
 

@@ -7,7 +7,7 @@ import json
 
 import pytest
 
-from app import vessels
+from app.core import vessels
 from tests.service import _api_support
 from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
 
@@ -161,8 +161,8 @@ def test_solver_input_checks_at_the_edge(service, barge_stl, real_solver, over, 
 
 def test_load_job_vessel_for_workers(service, barge_stl, real_solver):
     """What a worker hands the solver: the uploaded mesh, found by its hash."""
-    from app.db import session_scope
-    from app.models import Job
+    from app.core.db import session_scope
+    from app.core.models import Job
 
     vid = upload(service, barge_stl).json()["id"]
     job_id = service.client.post("/v1/squat-studies", json=study(vessel=vid), headers=service.h()).json()["id"]
@@ -219,7 +219,7 @@ def _strings(value):
 
 
 def test_a_new_organisation_lists_the_catalogue_then_its_own_vessels(service, barge_stl, real_solver):
-    from app.vessels import catalogue_names
+    from app.core.vessels import catalogue_names
 
     names = catalogue_names()
     assert len(names) >= 3
@@ -249,7 +249,7 @@ def test_a_new_organisation_lists_the_catalogue_then_its_own_vessels(service, ba
 
 
 def test_a_catalogue_vessel_without_its_hull_data_is_listed_unavailable(service, real_solver, monkeypatch):
-    from app import vessels
+    from app.core import vessels
     from app.problems import Problem
 
     def missing(name):

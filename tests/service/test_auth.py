@@ -6,8 +6,8 @@ import hashlib
 from sqlalchemy import select
 
 from app.auth import create_key, revoke_key, verify_key
-from app.db import session_scope
-from app.models import ApiKey
+from app.core.db import session_scope
+from app.core.models import ApiKey
 from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
 
 
@@ -62,7 +62,7 @@ def test_tenancy_other_org_gets_404(service):
 
 def test_keys_cli_create_list_revoke(tmp_path, monkeypatch, capsys):
     from app.cli import main
-    from app.db import dispose_all
+    from app.core.db import dispose_all
 
     monkeypatch.setenv("FAIRWAY_HOME", str(tmp_path))
     monkeypatch.delenv("FAIRWAY_DATABASE_URL", raising=False)

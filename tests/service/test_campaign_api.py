@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 from sqlalchemy import func, select, update
 
-from app.db import session_scope
-from app.models import CampaignCell, Job
+from app.core.db import session_scope
+from app.core.models import CampaignCell, Job
 from tests.service._api_support import assert_problem, service  # noqa: F401  (fixture)
 
 PATH = "/v1/seakeeping-campaigns"

@@ -10,8 +10,8 @@ from types import SimpleNamespace
 
 from sqlalchemy import update
 
-from app.db import session_scope
-from app.models import CampaignCell, Job
+from app.core.db import session_scope
+from app.core.models import CampaignCell, Job
 from solvers.stats.campaign import summarise_cell
 from tests.service._api_support import service  # noqa: F401  (fixture)
 from tests.service.test_campaign_api import PATH, campaign, post, svc  # noqa: F401  (fixture)

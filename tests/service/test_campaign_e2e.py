@@ -49,7 +49,7 @@ def realisation_rows(env: dict[str, str], job_id: str) -> list[tuple[int, int, i
     """(cell_index, realisation_index, seed) of the campaign's stored realisations, from the database."""
     from sqlalchemy import text
 
-    from app.db import make_engine
+    from app.core.db import make_engine
 
     url = env.get("FAIRWAY_DATABASE_URL") or f"sqlite:///{env['FAIRWAY_HOME']}/fairway.db"
     engine = make_engine(url)

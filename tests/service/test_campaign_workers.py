@@ -7,8 +7,8 @@ from __future__ import annotations
 import pytest
 from sqlalchemy import select, update
 
-from app.db import database, dispose_all
-from app.models import CampaignRealisation, Job, Organisation, utcnow
+from app.core.db import database, dispose_all
+from app.core.models import CampaignRealisation, Job, Organisation, utcnow
 from solvers.errors import InputError
 from tests.service.test_campaign_api import campaign
 from workers import seakeeping
@@ -146,7 +146,7 @@ def test_a_stopping_worker_gives_the_campaign_back(db, monkeypatch):
     """Cold shutdown (billiard raises SystemExit in the task): the job is queued again, the attempt not
     counted, the coordinator re-sent; stored realisations stay."""
     import solvers.seakeeping.campaign as lib
-    from workers import dispatch
+    from app.core import dispatch
     from workers.config import load_worker_settings
 
     def stopping(c, cell_index, realisation_index, *, cache_dir=None, on_result=None):

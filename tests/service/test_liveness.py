@@ -7,7 +7,8 @@ from datetime import timedelta
 
 from sqlalchemy import update
 
-from app.models import Job, WorkerProcess, utcnow
+from app.core.census import census
+from app.core.models import Job, WorkerProcess, utcnow
 from tests.service.test_workers import age, db, new_job, row, settings  # noqa: F401  (fixtures)
 from workers import liveness
 from workers.config import WorkerSettings
@@ -114,16 +115,16 @@ def test_a_held_job_without_worker_rows_is_lost_as_before(db):
 
 
 def test_census_counts_live_processes_by_state(db):
-    assert liveness.census(db, "fairway", TIMEOUT_S).status == "degraded"
+    assert census(db, "fairway", TIMEOUT_S).status == "degraded"
     worker(db, "h:1", "warming")
-    assert liveness.census(db, "fairway", TIMEOUT_S).status == "warming up"
+    assert census(db, "fairway", TIMEOUT_S).status == "warming up"
     worker(db, "h:2", "busy", "j")
     worker(db, "h:3", "idle")
     worker(db, "h:4", "idle")
     age_worker(db, "h:4", beat_at=TIMEOUT_S + 1)
-    c = liveness.census(db, "fairway", TIMEOUT_S)
+    c = census(db, "fairway", TIMEOUT_S)
     assert (c.warming, c.busy, c.idle, c.alive, c.status) == (1, 1, 1, 3, "ok")
-    assert liveness.census(db, "other-queue", TIMEOUT_S).alive == 0
+    assert census(db, "other-queue", TIMEOUT_S).alive == 0
     rows = liveness.processes(db, TIMEOUT_S)
     assert [r["name"] for r in rows if not r["alive"]] == ["h:4"]
     # a clean exit deletes the row; rows dead for a day are forgotten by the reaper

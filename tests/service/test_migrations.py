@@ -8,9 +8,9 @@ from alembic.autogenerate import compare_metadata
 from alembic.migration import MigrationContext
 from sqlalchemy import inspect, text
 
-from app.db import make_engine
+from app.core.db import make_engine
 from app.migrate import current_heads, upgrade
-from app.models import Base
+from app.core.models import Base
 from tests.conftest import require
 
 

@@ -9,9 +9,9 @@ import copy
 import pytest
 from sqlalchemy import func, select, update
 
-from app import transits
-from app.db import session_scope
-from app.models import Job, PlotDatum, TransitDeparture
+from app.core import transits
+from app.core.db import session_scope
+from app.core.models import Job, PlotDatum, TransitDeparture
 from tests.service._api_support import assert_problem, service  # noqa: F401  (fixture)
 from tests.transit._cases import T0, hours, series_tide
 

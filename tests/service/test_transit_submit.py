@@ -11,8 +11,8 @@ from sqlalchemy import select
 
 from app.cli import CLIError
 from app.cli.submit import ProgressBar, key_results, read_requests, run
-from app.db import session_scope
-from app.models import Job, utcnow
+from app.core.db import session_scope
+from app.core.models import Job, utcnow
 from tests.service._api_support import service, study  # noqa: F401  (fixture)
 from tests.service.test_transit_api import plan, svc  # noqa: F401  (fixture)
 

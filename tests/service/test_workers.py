@@ -8,8 +8,8 @@ from datetime import timedelta
 import pytest
 from sqlalchemy import func, select, update
 
-from app.db import database, dispose_all
-from app.models import Job, Organisation, SquatOffsetResult, utcnow
+from app.core.db import database, dispose_all
+from app.core.models import Job, Organisation, SquatOffsetResult, utcnow
 from workers import jobstate
 from workers.config import WorkerSettings
 from workers.jobstate import JobCancelled, LeaseLost, claim
@@ -191,7 +191,8 @@ def test_redispatch_of_queued_jobs_never_picked_up(db):
 
 
 def test_reap_once_sends_what_it_claimed(db, settings, monkeypatch):
-    from workers import dispatch, reaper
+    from app.core import dispatch
+    from workers import reaper
 
     sent = []
     monkeypatch.setattr(dispatch, "send", lambda job_id, kind, t: sent.append((job_id, kind, t)) or "tid")
@@ -245,7 +246,7 @@ def test_runner_records_each_outcome(db, settings, raised, status, reason):
 
 
 def test_dispatch_checks_kind_and_time_limit():
-    from workers.dispatch import enqueue_job, time_limits
+    from app.core.dispatch import enqueue_job, time_limits
 
     with pytest.raises(ValueError, match="kind"):
         enqueue_job("x", "bogus", 10)
@@ -258,7 +259,7 @@ def test_dispatch_imports_no_solver():
     import subprocess
     import sys
 
-    code = ("import sys, workers.dispatch; "
+    code = ("import sys, app.core.dispatch; "
             "bad = [m for m in sys.modules if m.startswith(('solvers', 'celery', 'numpy'))]; "
             "print(bad); sys.exit(1 if bad else 0)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
@@ -267,15 +268,15 @@ def test_dispatch_imports_no_solver():
 
 @pytest.fixture(params=["memory", pytest.param("redis", marks=pytest.mark.integration)])
 def broadcasting_celery(request, monkeypatch):
-    """``workers.celery_app.app`` replaced by a Celery app on a broker that broadcasts (kombu's in-process
+    """The dispatcher's producer replaced by a Celery app on a broker that broadcasts (kombu's in-process
     transport; Redis from ``FAIRWAY_TEST_REDIS_URL``) with a stand-in squat task recording the jobs it ran."""
     import os
     import uuid
 
     from celery import Celery
 
+    from app.core import dispatch
     from tests.conftest import require
-    from workers import celery_app, dispatch
 
     broker = "memory://"
     if request.param == "redis":
@@ -290,8 +291,7 @@ def broadcasting_celery(request, monkeypatch):
     def run_squat_study(job_id):
         app.ran.append(job_id)
 
-    monkeypatch.setattr(celery_app, "app", app)
-    monkeypatch.setattr(celery_app, "QUEUE", queue)
+    monkeypatch.setattr(dispatch, "_producer", app)  # sends to its task_default_queue
     return app
 
 
@@ -302,7 +302,7 @@ def test_a_revoked_job_is_discarded_by_a_live_worker(broadcasting_celery):
     from celery.contrib.testing.worker import start_worker
     from celery.worker import state
 
-    from workers import dispatch
+    from app.core import dispatch
 
     cancelled, live = uuid.uuid4().hex, uuid.uuid4().hex
     with start_worker(broadcasting_celery, perform_ping_check=False):
@@ -320,11 +320,11 @@ def test_a_revoked_job_is_discarded_by_a_live_worker(broadcasting_celery):
 def test_revoke_sends_nothing_on_the_embedded_broker(settings, monkeypatch):
     from celery import Celery
 
-    from workers import celery_app, dispatch
-    from workers.celery_app import embedded_broker_url
+    from app.core import dispatch
+    from app.core.broker import embedded_broker_url
 
     app = Celery("fairway-test", broker=embedded_broker_url(settings), set_as_current=False)
-    monkeypatch.setattr(celery_app, "app", app)
+    monkeypatch.setattr(dispatch, "_producer", app)
     assert dispatch.revoke_job("abc") is False
     assert not (settings.home / "broker.db").exists()  # not even connected: no undeliverable broadcast stored
 
@@ -335,9 +335,9 @@ def test_revoke_with_the_broker_down_raises_quickly(monkeypatch):
     from celery import Celery
     from kombu.exceptions import OperationalError
 
-    from workers import celery_app, dispatch
+    from app.core import dispatch
 
-    monkeypatch.setattr(celery_app, "app", Celery("fairway-test", broker="redis://127.0.0.1:1/0", set_as_current=False))
+    monkeypatch.setattr(dispatch, "_producer", Celery("fairway-test", broker="redis://127.0.0.1:1/0", set_as_current=False))
     began = time.monotonic()
     with pytest.raises(OperationalError):
         dispatch.revoke_job("abc")
@@ -367,7 +367,7 @@ def test_heartbeat_beats_and_notices_cancellation(db):
 def test_reaper_prunes_delivered_messages_of_the_embedded_broker(settings):
     from sqlalchemy import create_engine, text
 
-    from workers.celery_app import embedded_broker_url
+    from app.core.broker import embedded_broker_url
     from workers.reaper import prune_embedded_broker
 
     assert prune_embedded_broker(settings) == 0  # no broker file yet

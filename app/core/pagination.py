@@ -16,7 +16,7 @@ from datetime import datetime
 
 from sqlalchemy import Select, and_, or_
 
-from .problems import validation_problem
+from ..problems import validation_problem
 
 
 def _encode(data: dict) -> str:

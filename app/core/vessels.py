@@ -40,7 +40,7 @@ from solvers.errors import InputError
 
 from .bounds import check_json_values
 from .models import Job, Vessel, utcnow
-from .problems import Problem, validation_problem
+from ..problems import Problem, validation_problem
 from .settings import Settings
 
 log = logging.getLogger("fairway.api")
@@ -301,7 +301,7 @@ def create_vessel(
         if staged is None:
             loaded = load_definition(definition, settings)  # InputError -> 422
             hydro, loaded_name = compute_hydrostatics(loaded), getattr(loaded, "name", None)
-        else:  # a mesh: read and checked in a child process (app/upload_check.py)
+        else:  # a mesh: read and checked in a child process (app/core/upload_check.py)
             hydro, loaded_name = check_upload(definition, settings, staged)
         name = definition.get("name") or loaded_name or "vessel"
         if not isinstance(name, str) or not name.strip() or len(name) > 200:

@@ -7,7 +7,7 @@ can write the same file.
 
 Workers use::
 
-    from app.db import session_scope
+    from app.core.db import session_scope
     with session_scope() as session:   # settings from the environment
         ...                            # committed on exit, rolled back on error
 """

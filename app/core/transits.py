@@ -28,7 +28,7 @@ Budget and time limit (seconds), from what the plan will solve:
   :data:`SECTION_WORK` for a polyline section (its banks are panelled: about
   5 s a coarse level against 1-2 s for a rectangle, docs/performance.md),
   and for ``method: free_surface`` the free-surface units of
-  :func:`app.jobs.squat_offset_work` for one speed;
+  :func:`app.core.jobs.squat_offset_work` for one speed;
 * wave response: one Capytaine table per depth ratio of
   ``hydrodynamics.depth_ratios`` (all of them counted when any leg has waves:
   an upper bound), :data:`HYDRO_DEPTH_S` seconds each at 300 panels and 12
@@ -51,7 +51,7 @@ from sqlalchemy.orm import Session
 from .bounds import check_json_values
 from .models import Job, TransitDeparture
 from .pagination import decode_index_token, encode_index_token
-from .problems import Problem, validation_problem
+from ..problems import Problem, validation_problem
 from .settings import Settings
 
 KIND = "transit_plan"

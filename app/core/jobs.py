@@ -46,8 +46,8 @@ from sqlalchemy.orm import Session
 
 from .models import TERMINAL_STATUSES, Job, utcnow
 from .pagination import paginate, split_page
-from .problems import Problem, validation_problem
-from .schemas.squat import FreeSurfaceGrid, SquatStudyRequest
+from ..problems import Problem, validation_problem
+from ..schemas.squat import FreeSurfaceGrid, SquatStudyRequest
 from .settings import Settings
 
 log = logging.getLogger("fairway.api")
@@ -120,7 +120,7 @@ def new_squat_job(
 
 def enqueue(jobs: list[Job]) -> None:
     """Hand committed jobs to the workers. Failures leave them queued (the reaper retries)."""
-    from workers.dispatch import enqueue_job
+    from app.core.dispatch import enqueue_job
 
     for job in jobs:
         try:
@@ -198,7 +198,7 @@ def cancel_job(session: Session, org_id: str, job_id: str) -> Job:
     """Cancel a queued or running job (compare-and-set, so a worker finishing now wins or loses cleanly).
 
     Cancelling a cancelled job is a no-op; a succeeded or failed one is a 409. The job's Celery
-    message is then revoked (``workers.dispatch.revoke_job``); workers check the status between
+    message is then revoked (``app.core.dispatch.revoke_job``); workers check the status between
     offsets and never overwrite ``cancelled``.
     """
     job = get_job(session, org_id, job_id)
@@ -214,7 +214,7 @@ def cancel_job(session: Session, org_id: str, job_id: str) -> Job:
     if res.rowcount == 0 and job.status in TERMINAL_STATUSES and job.status != "cancelled":
         raise Problem(409, f"job {job.id} already {job.status}; it cannot be cancelled", slug="job-finished")
     if res.rowcount:
-        from workers.dispatch import revoke_job
+        from app.core.dispatch import revoke_job
 
         try:
             revoke_job(job.id)

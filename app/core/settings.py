@@ -34,12 +34,12 @@ class Settings(BaseSettings):
     broker_url: str | None = Field(
         default=None,
         description="Celery broker URL (e.g. redis://host:6379/0); default the embedded server-less "
-        "broker chosen in workers/celery_app.py (kombu SQLAlchemy transport on <HOME>/broker.db).",
+        "broker chosen in app/core/broker.py (kombu SQLAlchemy transport on <HOME>/broker.db).",
     )
     result_backend: str | None = Field(
         default=None,
         description="Celery result backend (job results themselves are rows in the database); default chosen "
-        "in workers/celery_app.py: Redis when the broker is Redis, else Celery's database backend.",
+        "in app/core/broker.py: Redis when the broker is Redis, else Celery's database backend.",
     )
 
     # Bounds on what one request may ask for (documented in docs/service.md).

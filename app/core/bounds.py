@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from .problems import validation_problem
+from ..problems import validation_problem
 
 MAX_STRING_CHARS = 2000
 MAX_INTEGER = 2**64 - 1

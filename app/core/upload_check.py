@@ -25,7 +25,7 @@ from typing import Any
 
 from solvers.errors import InputError, LimitError
 
-from .problems import validation_problem
+from ..problems import validation_problem
 
 log = logging.getLogger("fairway.api")
 

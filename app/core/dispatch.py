@@ -1,14 +1,38 @@
-"""Hand jobs to the workers; the API's only door into Celery.
+"""Hand jobs to the workers: send-only, by task name; the API's and the reaper's only door into Celery.
 
-Import-light: nothing heavy (no solver, no Celery) is imported until a function
-is called. The SQL ``jobs`` row is the authority: :func:`enqueue_job` only
-sends a message naming the job; the task reads everything else from the row.
+Messages go through a producer (:func:`producer`): a Celery app with the
+workers' broker configuration (:func:`app.core.broker.celery_config`) and no
+tasks, so nothing of ``workers`` is imported. Import-light: nothing heavy (no
+solver, no Celery) is imported until a function is called. The SQL ``jobs``
+row is the authority: :func:`enqueue_job` only sends a message naming the job;
+the task reads everything else from the row.
 """
 from __future__ import annotations
 
 import logging
+import threading
 
 log = logging.getLogger(__name__)
+
+_producer = None  # the Celery app of :func:`producer`, built on first use
+_producer_lock = threading.Lock()
+
+
+def producer():
+    """The Celery app messages are sent with (built once from the environment's settings): the
+    workers' broker, transport options and queue (``task_default_queue``), no tasks."""
+    global _producer
+    with _producer_lock:
+        if _producer is None:
+            from celery import Celery
+
+            from .broker import celery_config
+            from .settings import load_settings
+
+            app = Celery("fairway", set_as_current=False)
+            app.conf.update(celery_config(load_settings()))
+            _producer = app
+        return _producer
 
 #: Celery task name for each job kind (``jobs.kind``).
 TASKS: dict[str, str] = {
@@ -27,7 +51,7 @@ class DispatchError(RuntimeError):
 
 def time_limits(time_limit_s: int) -> tuple[int, int]:
     """(soft, hard) Celery time limits in s for a job allowed ``time_limit_s``."""
-    from .celery_app import HARD_LIMIT_GRACE_S, LONGEST_TASK_S
+    from .broker import HARD_LIMIT_GRACE_S, LONGEST_TASK_S
 
     t = int(time_limit_s)
     if t <= 0 or t > LONGEST_TASK_S:
@@ -44,14 +68,14 @@ def send(job_id: str, kind: str, time_limit_s: int) -> str:
     if kind not in TASKS:
         raise ValueError(f"kind: must be one of {sorted(TASKS)}, got {kind!r}")
     soft, hard = time_limits(time_limit_s)
-    from .celery_app import QUEUE, app
+    app = producer()
 
     try:
         result = app.send_task(
             TASKS[kind],
             args=[job_id],
             task_id=job_id,
-            queue=QUEUE,
+            queue=app.conf.task_default_queue,
             soft_time_limit=soft,
             time_limit=hard,
             retry=True,
@@ -69,7 +93,7 @@ def enqueue_job(job_id: str, kind: str, time_limit_s: int) -> None:
     Celery limit; the hard limit is 30 s later). Unknown kind or a time limit
     out of range raise ``ValueError``. A broker outage is logged, not raised:
     the row stays ``queued`` and the reaper re-dispatches it once it has waited
-    ``FAIRWAY_QUEUED_TIMEOUT_S`` (see :mod:`workers.reaper`).
+    ``FAIRWAY_QUEUED_TIMEOUT_S`` (the workers' reaper).
     """
     try:
         send(job_id, kind, time_limit_s)
@@ -85,8 +109,7 @@ def revoke_job(job_id: str) -> bool:
     The embedded SQLite transport has no broadcast (its workers run no remote control): there
     nothing is sent and the task's claim refuses the cancelled job. Broker errors are raised.
     """
-    from .celery_app import app
-
+    app = producer()
     with app.connection_for_write() as conn:
         if not conn.supports_exchange_type("fanout"):
             return False
@@ -98,8 +121,7 @@ def revoke_job(job_id: str) -> bool:
 
 def broker_ok() -> bool:
     """True if the broker answers within :data:`BROKER_CHECK_TIMEOUT_S` (for ``/healthz``)."""
-    from .celery_app import QUEUE, app
-
+    app = producer()
     try:
         with app.connection_for_write() as conn:
             conn.ensure_connection(max_retries=1, interval_start=0, timeout=BROKER_CHECK_TIMEOUT_S)
@@ -109,7 +131,7 @@ def broker_ok() -> bool:
             size = getattr(channel, "_size", None)
             if size is not None:
                 try:
-                    size(QUEUE)
+                    size(app.conf.task_default_queue)
                 finally:
                     # kombu's SQLAlchemy channel never closes its session (its pooled connection
                     # goes back only when the channel is freed): give it back now. See

@@ -32,7 +32,7 @@ from sqlalchemy.orm import Session
 from .bounds import check_json_values
 from .models import CampaignCell, Job
 from .pagination import decode_index_token, encode_index_token
-from .problems import Problem, validation_problem
+from ..problems import Problem, validation_problem
 from .settings import Settings
 
 KIND = "seakeeping_campaign"
