@@ -7,8 +7,9 @@ every problem of that type), ``status``, ``detail`` (this occurrence),
 list of ``{field, rule}`` with ``field`` a dotted path into the request
 (``canal.width_m``, ``offsets_m.2``, ``X-API-Key``).
 
-Routes raise :class:`Problem` (or :class:`solvers.errors.InputError`, mapped to
-422); :func:`install` registers the handlers that turn those, FastAPI's
+Routes raise :class:`Problem`; the core raises :class:`solvers.errors.InputError`
+(422) and the domain errors of :mod:`app.core.errors` (:func:`domain_problem`:
+404, 409, 503); :func:`install` registers the handlers that turn those, FastAPI's
 request validation, unknown routes and unexpected errors into problem bodies.
 :func:`responses` declares them in the OpenAPI spec.
 """
@@ -24,6 +25,8 @@ from pydantic import BaseModel, Field
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from solvers.errors import InputError
+
+from .core.errors import Conflict, DomainError, NotFound, Unavailable
 
 log = logging.getLogger("fairway.api")
 
@@ -87,6 +90,17 @@ class Problem(Exception):
 
 def validation_problem(field: str, rule: str) -> Problem:
     return Problem(422, f"{field}: {rule}", errors=[{"field": field, "rule": rule}])
+
+
+#: HTTP status of each domain error of the core.
+DOMAIN_STATUS: dict[type[DomainError], int] = {NotFound: 404, Conflict: 409, Unavailable: 503}
+
+
+def domain_problem(exc: DomainError) -> Problem:
+    """The problem answering a domain error: its status, its ``code`` as the type's slug and its
+    title (else the status's defaults), its detail."""
+    status = next(s for cls, s in DOMAIN_STATUS.items() if isinstance(exc, cls))
+    return Problem(status, exc.detail, slug=exc.code, title=exc.title)
 
 
 def problem_body(problem: Problem, instance: str) -> dict[str, Any]:
@@ -177,6 +191,10 @@ def install(app: FastAPI) -> None:
     @app.exception_handler(Problem)
     async def _problem(request: Request, exc: Problem):
         return problem_response(request, exc)
+
+    @app.exception_handler(DomainError)
+    async def _domain_error(request: Request, exc: DomainError):
+        return problem_response(request, domain_problem(exc))
 
     @app.exception_handler(InputError)
     async def _input_error(request: Request, exc: InputError):

@@ -38,6 +38,7 @@ from sqlalchemy import and_, func, or_, select, update
 from sqlalchemy.engine import Connection
 
 from app.core.db import Database
+from app.core.kinds import JobStatus
 from app.core.models import Job, SquatOffsetResult, utcnow
 
 jobs = Job.__table__
@@ -88,7 +89,7 @@ class Lease:
     def _fence(self):
         return and_(
             jobs.c.id == self.job_id,
-            jobs.c.status == "running",
+            jobs.c.status == JobStatus.RUNNING,
             jobs.c.attempts == self.attempt,
             jobs.c.worker == self.worker,
         )
@@ -104,7 +105,7 @@ class Lease:
         ).first()
         if row is None:
             return LeaseLost(f"job {self.job_id} no longer exists")
-        if row.status == "cancelled":
+        if row.status == JobStatus.CANCELLED:
             return JobCancelled(f"job {self.job_id} was cancelled")
         return LeaseLost(
             f"job {self.job_id} is {row.status} at attempt {row.attempts} by {row.worker}; "
@@ -146,7 +147,7 @@ class Lease:
 
     def succeed(self, summary: dict | None = None) -> None:
         now = utcnow()
-        values = {"status": "succeeded", "finished_at": now, "heartbeat_at": now, "error": None,
+        values = {"status": JobStatus.SUCCEEDED, "finished_at": now, "heartbeat_at": now, "error": None,
                   "progress_done": jobs.c.progress_total}
         if summary is not None:
             values["result"] = jsonable(summary)
@@ -154,12 +155,12 @@ class Lease:
 
     def release(self) -> None:
         """Give the job back (the worker is shutting down): queued again, this attempt not counted."""
-        self._write(status="queued", attempts=jobs.c.attempts - 1, worker=None, started_at=None,
+        self._write(status=JobStatus.QUEUED, attempts=jobs.c.attempts - 1, worker=None, started_at=None,
                     heartbeat_at=utcnow(), waiting_since=None)
 
     def fail(self, reason: str) -> None:
         now = utcnow()
-        self._write(status="failed", error=_reason(reason), finished_at=now, heartbeat_at=now)
+        self._write(status=JobStatus.FAILED, error=_reason(reason), finished_at=now, heartbeat_at=now)
 
 
 def upsert(conn: Connection, values: dict) -> None:
@@ -185,14 +186,14 @@ def claim(db: Database, job_id: str, worker: str, task_id: str | None, heartbeat
     now = utcnow()
     stale_before = now - timedelta(seconds=heartbeat_timeout_s)
     claimable = or_(
-        jobs.c.status == "queued",
-        and_(jobs.c.status == "running", jobs.c.heartbeat_at < stale_before, jobs.c.waiting_since.is_(None)),
+        jobs.c.status == JobStatus.QUEUED,
+        and_(jobs.c.status == JobStatus.RUNNING, jobs.c.heartbeat_at < stale_before, jobs.c.waiting_since.is_(None)),
     )
     with db.engine.begin() as conn:
         row = conn.execute(
             update(jobs)
             .where(jobs.c.id == job_id, claimable, jobs.c.attempts < jobs.c.max_attempts)
-            .values(status="running", attempts=jobs.c.attempts + 1, started_at=now, heartbeat_at=now,
+            .values(status=JobStatus.RUNNING, attempts=jobs.c.attempts + 1, started_at=now, heartbeat_at=now,
                     finished_at=None, worker=worker, celery_task_id=task_id, progress_done=0,
                     waiting_since=None)
             .returning(jobs.c.attempts)
@@ -208,7 +209,7 @@ def claim(db: Database, job_id: str, worker: str, task_id: str | None, heartbeat
             n = conn.execute(
                 update(jobs)
                 .where(jobs.c.id == job_id, claimable, jobs.c.attempts >= jobs.c.max_attempts)
-                .values(status="failed", finished_at=now,
+                .values(status=JobStatus.FAILED, finished_at=now,
                         error=f"gave up after {current.attempts} attempts (worker lost)")
             ).rowcount
             if n:
@@ -240,7 +241,7 @@ def requeue_stale(db: Database, heartbeat_timeout_s: float, grace_s: float, queu
 
     now = utcnow()
     stale_before = now - timedelta(seconds=heartbeat_timeout_s)
-    stale = and_(jobs.c.status == "running", jobs.c.heartbeat_at < stale_before)
+    stale = and_(jobs.c.status == JobStatus.RUNNING, jobs.c.heartbeat_at < stale_before)
     out: list[Redispatch] = []
     failed: list[str] = []
     with db.engine.connect() as conn:
@@ -256,7 +257,7 @@ def requeue_stale(db: Database, heartbeat_timeout_s: float, grace_s: float, queu
                 stalled = queue_stalled(db, queue, heartbeat_timeout_s, idle_for_s)
             if not stalled:
                 continue
-            values = dict(status="queued", attempts=jobs.c.attempts - 1, heartbeat_at=now, worker=None,
+            values = dict(status=JobStatus.QUEUED, attempts=jobs.c.attempts - 1, heartbeat_at=now, worker=None,
                           started_at=None, waiting_since=None)
             where = and_(jobs.c.id == r.id, jobs.c.attempts == r.attempts, stale, jobs.c.waiting_since.isnot(None))
         else:
@@ -269,14 +270,14 @@ def requeue_stale(db: Database, heartbeat_timeout_s: float, grace_s: float, queu
                 else:
                     reason = (f"gave up after {r.attempts} attempts: worker {lost_by} lost "
                               f"(no heartbeat since {r.heartbeat_at:%Y-%m-%dT%H:%M:%SZ})")
-                values = dict(status="failed", error=_reason(reason), finished_at=now)
+                values = dict(status=JobStatus.FAILED, error=_reason(reason), finished_at=now)
             else:
-                values = dict(status="queued", heartbeat_at=now, worker=None, waiting_since=None)
+                values = dict(status=JobStatus.QUEUED, heartbeat_at=now, worker=None, waiting_since=None)
             where = and_(jobs.c.id == r.id, jobs.c.attempts == r.attempts, stale)
         with db.engine.begin() as conn:
             won = conn.execute(update(jobs).where(where).values(**values)).rowcount
         if won:
-            (failed.append(r.id) if values["status"] == "failed"
+            (failed.append(r.id) if values["status"] == JobStatus.FAILED
              else out.append(Redispatch(r.id, r.kind, r.time_limit_s)))
     return out, failed
 
@@ -285,7 +286,7 @@ def redispatch_due(db: Database, queued_timeout_s: float) -> list[Redispatch]:
     """Queued jobs not picked up for ``queued_timeout_s``: claim a new dispatch time, return them."""
     now = utcnow()
     due = and_(
-        jobs.c.status == "queued",
+        jobs.c.status == JobStatus.QUEUED,
         func.coalesce(jobs.c.heartbeat_at, jobs.c.created_at) < now - timedelta(seconds=queued_timeout_s),
     )
     with db.engine.connect() as conn:

@@ -27,6 +27,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from app.core.kinds import JobStatus
+
 from .config import WorkerSettings, load_worker_settings
 from .heartbeat import Heartbeat
 from .jobstate import JobCancelled, Lease, LeaseLost, claim
@@ -100,13 +102,13 @@ def run_job(job_id: str, body: Body, *, task_id: str | None = None,
             return "detached"
         lease.succeed(summary)
         log.info("job %s succeeded", job_id)
-        return "succeeded"
+        return JobStatus.SUCCEEDED
     except SystemExit:  # the pool process is being stopped (billiard turns SIGTERM into SystemExit)
         _give_back(lease, job_id)
         raise
     except JobCancelled:
         log.info("job %s cancelled: attempt %d stopped", job_id, lease.attempt)
-        return "cancelled"
+        return JobStatus.CANCELLED
     except LeaseLost as exc:
         log.warning("%s", exc)
         return "lost"
@@ -125,7 +127,7 @@ def run_job(job_id: str, body: Body, *, task_id: str | None = None,
         log.info("job %s failed (%s) but was taken over: %s", job_id, reason, exc)
         return "lost"
     log.info("job %s failed: %s", job_id, reason)
-    return "failed"
+    return JobStatus.FAILED
 
 
 def _give_back(lease: Lease, job_id: str) -> None:

@@ -58,6 +58,7 @@ import time
 from typing import Any
 
 from app.core.db import upsert as _upsert  # INSERT ... ON CONFLICT on SQLite and PostgreSQL
+from app.core.kinds import JobStatus
 
 from .runner import DETACHED, JobContext, JobFailure, internal_error
 
@@ -300,7 +301,7 @@ def run_realisation(job_id: str, attempt: int, worker: str, cell_index: int, rea
     try:
         lease.beat()
     except JobCancelled:
-        return "cancelled"
+        return JobStatus.CANCELLED
     except LeaseLost:
         return "lost"
     if (int(cell_index), int(realisation_index)) in stored_keys(db, job_id):
@@ -324,7 +325,7 @@ def run_realisation(job_id: str, attempt: int, worker: str, cell_index: int, rea
         raise
     except JobCancelled:
         log.info("campaign %s cancelled: %s not stored", job_id, where)
-        return "cancelled"
+        return JobStatus.CANCELLED
     except LeaseLost as exc:
         log.info("%s", exc)
         return "lost"
@@ -345,7 +346,7 @@ def run_realisation(job_id: str, attempt: int, worker: str, cell_index: int, rea
     except (JobCancelled, LeaseLost):
         return "lost"
     log.info("campaign %s failed: %s", job_id, reason)
-    return "failed"
+    return JobStatus.FAILED
 
 
 def _wait(lease, outcome: str) -> str:
@@ -386,7 +387,7 @@ def aggregate(job_id: str, attempt: int, worker: str, round_: int) -> str:
             if round_ >= MAX_ROUNDS:
                 lease.fail(f"{len(missing)} realisation(s) not stored after {round_} rounds "
                            f"(first: cell {missing[0][0]}, realisation {missing[0][1]})")
-                return "failed"
+                return JobStatus.FAILED
             send_round(lease, campaign, settings, missing, round_ + 1)
             return _wait(lease, "resent")
         with Heartbeat(lease, settings.heartbeat_interval_s) as hb:
@@ -394,7 +395,7 @@ def aggregate(job_id: str, attempt: int, worker: str, round_: int) -> str:
             hb.check()
         lease.succeed(summary)
         log.info("campaign %s succeeded", job_id)
-        return "succeeded"
+        return JobStatus.SUCCEEDED
     except (JobCancelled, LeaseLost) as exc:
         log.info("campaign %s not aggregated: %s", job_id, exc)
         return "lost"
@@ -409,4 +410,4 @@ def aggregate(job_id: str, attempt: int, worker: str, round_: int) -> str:
         lease.fail(reason)
     except (JobCancelled, LeaseLost):
         return "lost"
-    return "failed"
+    return JobStatus.FAILED

@@ -38,12 +38,12 @@ def resolve_vessel(ctx: JobContext):
 
 def solver_arguments(ctx: JobContext) -> dict[str, Any]:
     """Keyword arguments of ``run_squat_study`` (without ``progress``) from the request."""
-    from app.schemas.squat import Canal
+    from app.core.canal import canal_for_solver
 
     req = ctx.request
     return {
         "vessel": resolve_vessel(ctx),
-        "canal": Canal.model_validate(req["canal"]).for_solver(),
+        "canal": canal_for_solver(req["canal"]),
         "offsets_m": [float(y) for y in req["offsets_m"]],
         "gm_m": req.get("gm_m"),
         "required_ukc_m": req.get("required_ukc_m", req.get("required_keel_clearance_m")),  # the latter: older jobs

@@ -6,25 +6,27 @@ raise for a job's own failure: the outcome is in the ``jobs`` row.
 """
 from __future__ import annotations
 
+from app.core.kinds import KINDS, JobKind
+
 from .celery_app import app
 from .runner import run_job
 
 
-@app.task(name="fairway.run_squat_study", bind=True)
+@app.task(name=KINDS[JobKind.SQUAT_STUDY].task, bind=True)
 def run_squat_study(self, job_id: str) -> str:
     from . import squat
 
     return run_job(job_id, squat.run, task_id=self.request.id)
 
 
-@app.task(name="fairway.run_seakeeping_campaign", bind=True)
+@app.task(name=KINDS[JobKind.SEAKEEPING_CAMPAIGN].task, bind=True)
 def run_seakeeping_campaign(self, job_id: str) -> str:
     from . import seakeeping
 
     return run_job(job_id, seakeeping.run, task_id=self.request.id)
 
 
-@app.task(name="fairway.run_transit_plan", bind=True)
+@app.task(name=KINDS[JobKind.TRANSIT_PLAN].task, bind=True)
 def run_transit_plan(self, job_id: str) -> str:
     from . import transit
 

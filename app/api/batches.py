@@ -9,6 +9,7 @@ from sqlalchemy.orm import Session
 
 from .. import idempotency
 from ..core import campaigns, jobs, transits
+from ..core.kinds import JobKind
 from ..core.models import Batch, utcnow
 from ..problems import Problem, field_errors, responses, validation_problem
 from ..schemas.batches import BatchCreated, BatchOut, BatchRequest
@@ -46,7 +47,7 @@ def create_batch(
     parsed: list[SquatStudyRequest | tuple[str, dict]] = []
     errors: list[dict[str, str]] = []
     for i, item in enumerate(body.requests):
-        if item.kind in ("seakeeping_campaign", "transit_plan"):
+        if item.kind in (JobKind.SEAKEEPING_CAMPAIGN, JobKind.TRANSIT_PLAN):
             parsed.append((item.kind, item.request))
             continue
         try:
@@ -64,7 +65,7 @@ def create_batch(
         prefix = f"requests.{i}.request."
         if isinstance(req, SquatStudyRequest):
             job = jobs.new_squat_job(session, principal.org_id, req, settings, prefix=prefix)
-        elif req[0] == "transit_plan":
+        elif req[0] == JobKind.TRANSIT_PLAN:
             job = transits.new_transit_job(session, principal.org_id, req[1], settings, prefix=prefix)
         else:
             job = campaigns.new_campaign_job(session, principal.org_id, req[1], settings, prefix=prefix)

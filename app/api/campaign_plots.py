@@ -25,6 +25,7 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from ..core import campaigns, jobs
+from ..core.kinds import KINDS
 from ..core.models import CampaignCell, CampaignRealisation, Job, PlotDatum
 from ..plots import FORMATS, MEDIA_TYPES
 from ..plots.seakeeping import polar_data, table1_data, time_history_data, weibull_data
@@ -32,7 +33,7 @@ from ..problems import Problem, responses
 from .deps import Principal, current_principal, get_session
 from .plot_responses import image, plot_bytes
 
-router = APIRouter(prefix="/v1/seakeeping-campaigns", tags=["seakeeping campaigns"])
+router = APIRouter(prefix=KINDS[campaigns.KIND].path, tags=["seakeeping campaigns"])
 
 
 def succeeded_campaign(session: Session, org_id: str, job_id: str) -> Job:

@@ -23,12 +23,13 @@ from fastapi import APIRouter, Depends
 from fastapi.responses import Response
 from sqlalchemy.orm import Session
 
+from ..core.kinds import KINDS, JobKind
 from ..problems import responses
 from ..schemas.common import JobOut
 from .deps import Principal, current_principal, get_session
 from .plots import succeeded_squat_study
 
-router = APIRouter(prefix="/v1/squat-studies", tags=["squat studies"])
+router = APIRouter(prefix=KINDS[JobKind.SQUAT_STUDY].path, tags=["squat studies"])
 
 
 def result_columns(rows: list[dict[str, Any]]) -> list[str]:

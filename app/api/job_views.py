@@ -11,10 +11,12 @@ from sqlalchemy.orm import Session, joinedload
 from starlette.concurrency import run_in_threadpool
 
 from ..core import jobs
+from ..core.kinds import KINDS, JobKind, JobStatus
 from ..auth import api_key_header, authenticate, authenticate_with
 from ..core.models import ApiKey, Job
 from ..problems import responses, validation_problem
-from ..schemas.common import JobOut, JobPage, JobStatus
+from ..schemas.common import JobOut, JobPage
+from ..schemas.common import JobStatus as StatusFilter
 from .deps import page_size
 
 
@@ -69,7 +71,7 @@ def accept_job(session: Session, org_id, key: str | None, method_path: tuple[str
 def note_waiting(request: Request, outs: list[dict], session: Session) -> list[dict]:
     """Set ``progress.stage`` of the queued jobs in ``outs`` from the workers' census (one query on the
     request's read session, only when a job is queued): 'warming up' or 'no worker running'."""
-    queued = [o for o in outs if o["status"] == "queued"]
+    queued = [o for o in outs if o["status"] == JobStatus.QUEUED]
     if queued:
         from .health import workers_census
 
@@ -80,8 +82,9 @@ def note_waiting(request: Request, outs: list[dict], session: Session) -> list[d
     return outs
 
 
-def add_job_views(router: APIRouter, kind: str, label: str) -> None:
-    """Add the show and list routes for jobs of ``kind`` (``label`` e.g. 'squat study')."""
+def add_job_views(router: APIRouter, kind: JobKind) -> None:
+    """Add the show and list routes for jobs of ``kind`` (named by its registry label, e.g. 'squat study')."""
+    label = KINDS[kind].label
 
     async def show(job_id: str, request: Request, key: str | None = Depends(api_key_header)):
         # The hottest route (clients poll it), so written for speed: one thread-pool hop, one
@@ -91,7 +94,7 @@ def add_job_views(router: APIRouter, kind: str, label: str) -> None:
         # The key checks are authenticate()'s (auth.authenticate_with); the response is
         # validated in the event loop.
         onclause = and_(Job.id == job_id, Job.org_id == ApiKey.org_id, Job.kind == kind)
-        options = (joinedload(Job.offset_results),) if kind == "squat_study" else ()
+        options = tuple(joinedload(getattr(Job, name)) for name in KINDS[kind].loads)
 
         def read() -> dict:
             with request.app.state.db.read_session() as session:
@@ -104,7 +107,7 @@ def add_job_views(router: APIRouter, kind: str, label: str) -> None:
 
     async def list_(
         request: Request,
-        status: JobStatus | None = Query(default=None),
+        status: StatusFilter | None = Query(default=None),
         vessel: str | None = Query(default=None, max_length=200, description="Catalogue name or vessel id as submitted"),
         created_after: Annotated[IsoDateTime, Query(description="ISO 8601 with time zone")] = None,
         created_before: Annotated[IsoDateTime, Query(description="ISO 8601 with time zone")] = None,

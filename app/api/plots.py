@@ -23,6 +23,7 @@ from fastapi.responses import Response
 from sqlalchemy.orm import Session
 
 from ..core import jobs
+from ..core.kinds import KINDS, JobKind, JobStatus
 from ..core.models import PlotDatum
 from ..plots import FORMATS, MEDIA_TYPES
 from ..plots.squat import DATA, free_surface_data, pressure_data
@@ -31,8 +32,8 @@ from . import campaign_plots, transit_plots
 from .deps import Principal, current_principal, get_session
 from .plot_responses import image, plot_bytes
 
-squat_router = APIRouter(prefix="/v1/squat-studies", tags=["squat studies"])
-KIND = "squat_study"
+KIND = JobKind.SQUAT_STUDY
+squat_router = APIRouter(prefix=KINDS[KIND].path, tags=["squat studies"])
 #: what app.main includes: the squat figures here, the campaign figures (app.api.campaign_plots) and the
 #: transit-plan figures (app.api.transit_plots)
 router = APIRouter()
@@ -42,7 +43,7 @@ def succeeded_squat_study(session: Session, org_id: str, job_id: str) -> dict[st
     """The organisation's squat study as ``GET /v1/squat-studies/{id}`` shows it; 404 if not
     theirs, 409 unless it has succeeded."""
     job = jobs.get_job(session, org_id, job_id, KIND)
-    if job.status != "succeeded":
+    if job.status != JobStatus.SUCCEEDED:
         raise Problem(409, f"squat study {job.id} is {job.status}; its result exists once it has succeeded",
                       slug="study-not-succeeded", title="Study has no result yet")
     return jobs.job_out(job)

@@ -22,6 +22,7 @@ from fastapi.responses import Response
 from sqlalchemy.orm import Session
 
 from ..core import campaigns, jobs
+from ..core.kinds import KINDS
 from ..problems import responses
 from ..schemas.common import JobCreated, JobOut
 from ..schemas.seakeeping import CAMPAIGN_BODY_DOC, EXAMPLE_CAMPAIGN, CampaignCellPage, CampaignLimits
@@ -29,8 +30,8 @@ from ..core.settings import Settings
 from .deps import Principal, current_principal, get_session, get_settings, idempotency_key, page_size
 from .job_views import accept_job, add_job_views
 
-router = APIRouter(prefix="/v1/seakeeping-campaigns", tags=["seakeeping campaigns"])
 KIND = campaigns.KIND
+router = APIRouter(prefix=KINDS[KIND].path, tags=["seakeeping campaigns"])
 
 
 @router.post(
@@ -50,10 +51,10 @@ def create_seakeeping_campaign(
 ):
     return accept_job(session, principal.org_id, key, ("POST", request.url.path), body,
                       lambda: campaigns.new_campaign_job(session, principal.org_id, body, settings),
-                      "/v1/seakeeping-campaigns")
+                      KINDS[KIND].path)
 
 
-add_job_views(router, KIND, "seakeeping campaign")
+add_job_views(router, KIND)
 
 
 @router.get(

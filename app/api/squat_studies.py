@@ -5,6 +5,7 @@ from fastapi import APIRouter, Depends, Request
 from sqlalchemy.orm import Session
 
 from ..core import jobs
+from ..core.kinds import KINDS, JobKind
 from ..problems import responses
 from ..schemas.common import JobCreated
 from ..schemas.squat import SquatStudyRequest
@@ -12,8 +13,8 @@ from ..core.settings import Settings
 from .deps import Principal, current_principal, get_session, get_settings, idempotency_key
 from .job_views import accept_job, add_job_views
 
-router = APIRouter(prefix="/v1/squat-studies", tags=["squat studies"])
-KIND = "squat_study"
+KIND = JobKind.SQUAT_STUDY
+router = APIRouter(prefix=KINDS[KIND].path, tags=["squat studies"])
 
 
 @router.post(
@@ -32,7 +33,7 @@ def create_squat_study(
     key: str | None = Depends(idempotency_key),
 ):
     return accept_job(session, principal.org_id, key, ("POST", request.url.path), body.model_dump(mode="json"),
-                      lambda: jobs.new_squat_job(session, principal.org_id, body, settings), "/v1/squat-studies")
+                      lambda: jobs.new_squat_job(session, principal.org_id, body, settings), KINDS[KIND].path)
 
 
-add_job_views(router, KIND, "squat study")
+add_job_views(router, KIND)

@@ -23,6 +23,7 @@ from fastapi.responses import Response
 from sqlalchemy.orm import Session
 
 from ..core import jobs, transits
+from ..core.kinds import KINDS
 from ..problems import responses
 from ..schemas.common import JobCreated, JobOut
 from ..schemas.transits import EXAMPLE_TRANSIT, TRANSIT_BODY_DOC, TransitDeparturePage
@@ -30,9 +31,9 @@ from ..core.settings import Settings
 from .deps import Principal, current_principal, get_session, get_settings, idempotency_key, page_size
 from .job_views import accept_job, add_job_views
 
-router = APIRouter(prefix="/v1/transit-plans", tags=["transit plans"])
 KIND = transits.KIND
-PATH = "/v1/transit-plans"
+PATH = KINDS[KIND].path
+router = APIRouter(prefix=PATH, tags=["transit plans"])
 
 
 @router.post(
@@ -54,7 +55,7 @@ def create_transit_plan(
                       lambda: transits.new_transit_job(session, principal.org_id, body, settings), PATH)
 
 
-add_job_views(router, KIND, "transit plan")
+add_job_views(router, KIND)
 
 
 def succeeded_plan(session: Session, org_id: str, job_id: str):

@@ -18,6 +18,7 @@ from fastapi.responses import Response
 from sqlalchemy.orm import Session
 
 from ..core import transits
+from ..core.kinds import KINDS
 from ..core.models import PlotDatum
 from ..plots import FORMATS, MEDIA_TYPES
 from ..plots.transit import clearance_data, p_touch_data
@@ -26,7 +27,7 @@ from .deps import Principal, current_principal, get_session
 from .plot_responses import image, plot_bytes
 from .transit_plans import succeeded_plan
 
-router = APIRouter(prefix="/v1/transit-plans", tags=["transit plans"])
+router = APIRouter(prefix=KINDS[transits.KIND].path, tags=["transit plans"])
 
 
 def _route(fmt: str, name: str, summary: str, endpoint) -> None:

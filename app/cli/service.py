@@ -184,6 +184,7 @@ def cmd_status(args) -> int:
 
     from app.core.census import census
     from app.core.db import database
+    from app.core.kinds import ACTIVE_STATUSES, JobStatus
     from app.core.models import Job
     from workers.liveness import processes
 
@@ -191,11 +192,11 @@ def cmd_status(args) -> int:
     db = database(settings)
     c = census(db, settings.queue, settings.heartbeat_timeout_s)
     with db.engine.connect() as conn:
-        jobs = dict(conn.execute(select(Job.status, func.count()).where(Job.status.in_(("queued", "running")))
+        jobs = dict(conn.execute(select(Job.status, func.count()).where(Job.status.in_(ACTIVE_STATUSES))
                                  .group_by(Job.status)).all())
     print(f"workers: {c.status}: {c.alive} alive on queue {settings.queue!r} "
           f"({c.busy} busy, {c.idle} idle, {c.warming} warming up)")
-    print(f"jobs: {jobs.get('queued', 0)} queued, {jobs.get('running', 0)} running")
+    print(f"jobs: {jobs.get(JobStatus.QUEUED, 0)} queued, {jobs.get(JobStatus.RUNNING, 0)} running")
     for r in processes(db, settings.heartbeat_timeout_s):
         life = "alive" if r["alive"] else "dead "
         job = f" job {r['job_id']}" if r["job_id"] else ""

@@ -35,9 +35,10 @@ import sys
 import time
 from pathlib import Path
 
-TERMINAL = ("succeeded", "failed", "cancelled")
-JOB_PATHS = {"squat_study": "/v1/squat-studies", "seakeeping_campaign": "/v1/seakeeping-campaigns",
-             "transit_plan": "/v1/transit-plans"}
+from app.core.kinds import KINDS, TERMINAL_STATUSES, JobKind, JobStatus
+
+TERMINAL = TERMINAL_STATUSES
+JOB_PATHS = {kind: spec.path for kind, spec in KINDS.items()}
 MAX_FILE_BYTES = 50 * 1024 * 1024
 
 
@@ -80,9 +81,9 @@ def read_requests(path: Path) -> list[dict]:
         if "kind" in item and "request" in item:
             items.append({"kind": item["kind"], "request": item["request"]})
         elif "route" in item and "departures" in item:  # a transit definition (docs/transits.md)
-            items.append({"kind": "transit_plan", "request": item})
+            items.append({"kind": JobKind.TRANSIT_PLAN, "request": item})
         else:
-            items.append({"kind": "squat_study", "request": item})
+            items.append({"kind": JobKind.SQUAT_STUDY, "request": item})
     return items
 
 
@@ -100,10 +101,12 @@ class ProgressBar:
         finished = sum(j["status"] in TERMINAL for j in jobs)
         units_done = sum(j["progress"]["done"] for j in jobs)
         units_total = sum(j["progress"]["total"] for j in jobs) or 1
-        counts = {s: sum(j["status"] == s for j in jobs) for s in ("running", "failed", "cancelled")}
+        counts = {s: sum(j["status"] == s for j in jobs)
+                  for s in (JobStatus.RUNNING, JobStatus.FAILED, JobStatus.CANCELLED)}
         fill = int(round(self.width * units_done / units_total))
         # squat studies count offsets; campaigns realisations and transit plans legs: "units" for a mix
-        unit = "offsets" if all(j.get("kind", "squat_study") == "squat_study" for j in jobs) else "units"
+        squat = JobKind.SQUAT_STUDY
+        unit = "offsets" if all(j.get("kind", squat) == squat for j in jobs) else "units"
         line = (f"[{'#' * fill}{'.' * (self.width - fill)}] {finished}/{total} jobs finished, "
                 f"{units_done}/{units_total} {unit}; {counts['running']} running, {counts['failed']} failed, "
                 f"{counts['cancelled']} cancelled")
@@ -193,14 +196,14 @@ TRANSIT_DRAUGHT_FIELDS = ("departure_utc", "max_draught_fore_m", "max_draught_af
 def key_results(state: dict) -> dict | None:
     """The few numbers of a succeeded job's result that answer its question (None otherwise)."""
     result = state.get("result")
-    if state.get("status") != "succeeded" or not isinstance(result, dict):
+    if state.get("status") != JobStatus.SUCCEEDED or not isinstance(result, dict):
         return None
-    if state.get("kind") == "transit_plan":
+    if state.get("kind") == JobKind.TRANSIT_PLAN:
         md = result.get("max_draught")
         return {"n_departures": result.get("n_departures"), "n_go": result.get("n_go"),
                 "windows": result.get("windows") or [],
                 "max_draught": None if md is None else {k: md.get(k) for k in TRANSIT_DRAUGHT_FIELDS}}
-    if state.get("kind") == "seakeeping_campaign":
+    if state.get("kind") == JobKind.SEAKEEPING_CAMPAIGN:
         limits = (result.get("limits") or {}).get("limits") or []
         return {"n_realisations": result.get("n_realisations"),
                 "limits": [{k: line.get(k) for k in CAMPAIGN_KEY_FIELDS} for line in limits]}
@@ -243,10 +246,10 @@ def run(client, path: Path, out: Path, *, batch_size: int = 100, poll_s: float =
         return 1
     bar.close()
     rows = write_summary(out, jobs, states)
-    ok = sum(r["status"] == "succeeded" for r in rows)
+    ok = sum(r["status"] == JobStatus.SUCCEEDED for r in rows)
     print(f"{ok}/{len(rows)} succeeded; results in {out}")
     for r in rows:
-        if r["status"] != "succeeded":
+        if r["status"] != JobStatus.SUCCEEDED:
             print(f"  request {r['index']} ({r['id']}): {r['status']}{': ' + r['error'] if r['error'] else ''}")
     return 0 if ok == len(rows) else 1
 

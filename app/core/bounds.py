@@ -13,33 +13,33 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ..problems import validation_problem
+from solvers.errors import InputError
 
 MAX_STRING_CHARS = 2000
 MAX_INTEGER = 2**64 - 1
 
 
 def check_json_values(value: Any, field: str = "") -> None:
-    """422 naming the dotted ``field`` of the first value out of bounds (iterative: no recursion limit)."""
+    """InputError (a 422) naming the dotted ``field`` of the first value out of bounds (iterative: no recursion limit)."""
     stack = [(field, value)]
     while stack:
         where, v = stack.pop()
         if isinstance(v, str):
             if len(v) > MAX_STRING_CHARS:
-                raise validation_problem(where or "body", f"at most {MAX_STRING_CHARS} characters, got {len(v)}")
+                raise InputError(where or "body", f"at most {MAX_STRING_CHARS} characters, got {len(v)}")
         elif isinstance(v, bool) or v is None:
             continue
         elif isinstance(v, int):
             if abs(v) > MAX_INTEGER:
-                raise validation_problem(where or "body", f"integers are at most {MAX_INTEGER} in magnitude")
+                raise InputError(where or "body", f"integers are at most {MAX_INTEGER} in magnitude")
         elif isinstance(v, float):
             if not math.isfinite(v):
-                raise validation_problem(where or "body", "must be a finite number")
+                raise InputError(where or "body", "must be a finite number")
         elif isinstance(v, dict):
             for k, item in v.items():
                 key = str(k)
                 if len(key) > MAX_STRING_CHARS:
-                    raise validation_problem(where or "body", f"a key longer than {MAX_STRING_CHARS} characters")
+                    raise InputError(where or "body", f"a key longer than {MAX_STRING_CHARS} characters")
                 stack.append((f"{where}.{key}" if where else key, item))
         elif isinstance(v, list):
             stack.extend((f"{where}.{i}" if where else str(i), item) for i, item in enumerate(v))

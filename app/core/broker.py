@@ -12,10 +12,9 @@ from __future__ import annotations
 
 from typing import Any
 
+from .kinds import LONGEST_TASK_S
 from .settings import Settings
 
-#: Longest time limit (s) a job may ask for; the dispatcher refuses more.
-LONGEST_TASK_S = 12 * 3600
 #: Seconds between the soft limit (task fails the job) and the hard limit (process killed).
 HARD_LIMIT_GRACE_S = 30
 #: Redis re-delivers an unacknowledged message after this long (s): must exceed LONGEST_TASK_S.

@@ -29,18 +29,21 @@ from typing import Any
 from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 
+from solvers.errors import InputError
+
 from .bounds import check_json_values
+from .errors import Conflict
+from .kinds import KINDS, JobKind, JobStatus
 from .models import CampaignCell, Job
 from .pagination import decode_index_token, encode_index_token
-from ..problems import Problem, validation_problem
 from .settings import Settings
 
-KIND = "seakeeping_campaign"
+KIND = JobKind.SEAKEEPING_CAMPAIGN
 #: Seconds of wall time a realisation may take per simulated second (time limit, above).
 REALISATION_S_PER_SIMULATED_S = 2.0
 #: Time allowed to compute one loading's hydrodynamic database (Capytaine) before the realisations start, s.
 HYDRODB_WARMUP_S = 1800
-MAX_TIME_LIMIT_S = 12 * 3600
+MAX_TIME_LIMIT_S = KINDS[KIND].max_time_limit_s
 #: Two cells' coordinates closer than this are the same in the ``cells`` filters (m, s, deg).
 FILTER_TOLERANCE = 1e-6
 
@@ -70,8 +73,6 @@ def campaign_source(session: Session, org_id: str, request: dict[str, Any], sett
     organisation's stored definition with its mesh reference turned into the
     stored file's path (only the service makes that path).
     """
-    from solvers.errors import InputError
-
     from . import vessels
 
     ref = request.get("vessel_ref") or {}
@@ -102,23 +103,21 @@ def new_campaign_job(session: Session, org_id: str, body: dict[str, Any], settin
     """A queued campaign job (added to the session, not committed). Raises 422 problems naming the field
     (``prefix`` + the request's dotted field, e.g. ``sea_states.1.hs_m``); a campaign over the budget is a
     422 whose rule gives the figure and the limit."""
-    from solvers.errors import InputError
-
     from . import vessels
 
     if not isinstance(body, dict):
-        raise validation_problem(prefix.rstrip(".") or "body", "must be a JSON object (a campaign definition)")
+        raise InputError(prefix.rstrip(".") or "body", "must be a JSON object (a campaign definition)")
     check_json_values(body, prefix.rstrip("."))
     vessel = body.get("vessel")
     if vessel is None:
-        raise validation_problem(f"{prefix}vessel", "is required")
+        raise InputError(f"{prefix}vessel", "is required")
     if not isinstance(vessel, str) or not vessel.strip():
-        raise validation_problem(f"{prefix}vessel", "must be a catalogue name or one of your vessel ids")
+        raise InputError(f"{prefix}vessel", "must be a catalogue name or one of your vessel ids")
     ref = vessels.resolve_ref(session, org_id, vessel, field=f"{prefix}vessel")
     try:
         campaign = load_request(session, org_id, {**body, "vessel_ref": ref}, settings)
     except InputError as exc:
-        raise validation_problem(prefix + vessels.api_field(exc.field), exc.rule) from None
+        raise InputError(prefix + vessels.api_field(exc.field), exc.rule) from None
     stored = campaign.to_dict()
     stored["vessel"] = vessel
     stored["vessel_ref"] = ref
@@ -130,9 +129,9 @@ def new_campaign_job(session: Session, org_id: str, body: dict[str, Any], settin
 
 
 def _require_succeeded(job: Job) -> None:
-    if job.status != "succeeded":
-        raise Problem(409, f"campaign {job.id} is {job.status}: cells and limits exist once it has succeeded",
-                      slug="campaign-not-finished", title="Campaign not finished")
+    if job.status != JobStatus.SUCCEEDED:
+        raise Conflict(f"campaign {job.id} is {job.status}: cells and limits exist once it has succeeded",
+                       code="campaign-not-finished", title="Campaign not finished")
 
 
 def cell_out(row: CampaignCell) -> dict[str, Any]:

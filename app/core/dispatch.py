@@ -12,6 +12,8 @@ from __future__ import annotations
 import logging
 import threading
 
+from .kinds import KINDS, LONGEST_TASK_S, JobKind
+
 log = logging.getLogger(__name__)
 
 _producer = None  # the Celery app of :func:`producer`, built on first use
@@ -34,13 +36,6 @@ def producer():
             _producer = app
         return _producer
 
-#: Celery task name for each job kind (``jobs.kind``).
-TASKS: dict[str, str] = {
-    "squat_study": "fairway.run_squat_study",
-    "seakeeping_campaign": "fairway.run_seakeeping_campaign",
-    "transit_plan": "fairway.run_transit_plan",
-}
-
 #: How long :func:`broker_ok` waits for the broker, s.
 BROKER_CHECK_TIMEOUT_S = 2.0
 
@@ -51,7 +46,7 @@ class DispatchError(RuntimeError):
 
 def time_limits(time_limit_s: int) -> tuple[int, int]:
     """(soft, hard) Celery time limits in s for a job allowed ``time_limit_s``."""
-    from .broker import HARD_LIMIT_GRACE_S, LONGEST_TASK_S
+    from .broker import HARD_LIMIT_GRACE_S
 
     t = int(time_limit_s)
     if t <= 0 or t > LONGEST_TASK_S:
@@ -65,14 +60,16 @@ def send(job_id: str, kind: str, time_limit_s: int) -> str:
     The task id is the job id, so one :func:`revoke_job` reaches every message ever sent for
     the job (the API's, the reaper's re-sends, a give-back on shutdown).
     """
-    if kind not in TASKS:
-        raise ValueError(f"kind: must be one of {sorted(TASKS)}, got {kind!r}")
+    try:
+        task = KINDS[JobKind(kind)].task
+    except ValueError:
+        raise ValueError(f"kind: must be one of {sorted(k.value for k in JobKind)}, got {kind!r}") from None
     soft, hard = time_limits(time_limit_s)
     app = producer()
 
     try:
         result = app.send_task(
-            TASKS[kind],
+            task,
             args=[job_id],
             task_id=job_id,
             queue=app.conf.task_default_queue,

@@ -39,25 +39,32 @@ from __future__ import annotations
 
 import logging
 from datetime import datetime
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from sqlalchemy import select, update
 from sqlalchemy.orm import Session
 
-from .models import TERMINAL_STATUSES, Job, utcnow
+from solvers.errors import InputError
+
+from .errors import Conflict, DomainError, NotFound
+from .kinds import ACTIVE_STATUSES, KINDS, TERMINAL_STATUSES, JobKind, JobStatus
+from .models import Job, utcnow
 from .pagination import paginate, split_page
-from ..problems import Problem, validation_problem
-from ..schemas.squat import FreeSurfaceGrid, SquatStudyRequest
 from .settings import Settings
+
+if TYPE_CHECKING:  # the API's request model; the core reads its fields only
+    from ..schemas.squat import SquatStudyRequest
 
 log = logging.getLogger("fairway.api")
 
 MESH_WORK = {"coarse": 1, "medium": 6, "fine": 34}
-MAX_TIME_LIMIT_S = 12 * 3600
+KIND = JobKind.SQUAT_STUDY
+MAX_TIME_LIMIT_S = KINDS[KIND].max_time_limit_s
 
 
 FEEDBACK_SOLVES = 16
 SPEED_SEARCH_SPEEDS = 10
+#: Cells of the default free-surface grid (``FreeSurfaceGrid``: 100 per ship length x 12 per beam).
 DEFAULT_GRID_CELLS = 100 * 12
 LIFTING_WORK = 3
 
@@ -68,8 +75,8 @@ def squat_offset_work(body: SquatStudyRequest) -> float:
         return LIFTING_WORK * MESH_WORK[body.mesh]
     if body.method != "free_surface":
         return MESH_WORK[body.mesh]
-    grid = body.free_surface or FreeSurfaceGrid()
-    cells = grid.cells_per_lpp * grid.cells_per_beam
+    grid = body.free_surface
+    cells = DEFAULT_GRID_CELLS if grid is None else grid.cells_per_lpp * grid.cells_per_beam
     speeds = 1 + len(body.speeds_m_s or ()) + (0 if body.required_ukc_m is None else SPEED_SEARCH_SPEEDS)
     return FEEDBACK_SOLVES * speeds * (MESH_WORK[body.mesh] + (cells / DEFAULT_GRID_CELLS) ** 1.5)
 
@@ -88,17 +95,17 @@ def check_squat_request(
 ) -> None:
     """Checks that depend on the settings, then the solver's own cheap input checks."""
     if len(body.offsets_m) > settings.max_offsets:
-        raise validation_problem(_prefixed(prefix, "offsets_m"), f"at most {settings.max_offsets} offsets")
+        raise InputError(_prefixed(prefix, "offsets_m"), f"at most {settings.max_offsets} offsets")
     from . import vessels
 
     try:
         vessels.squat_solver_checks(session, org_id, ref, body, settings)
-    except Problem:
+    except DomainError:
         raise
     except ValueError as exc:  # InputError names the field
         field = getattr(exc, "field", "body")
         rule = getattr(exc, "rule", str(exc))
-        raise validation_problem(_prefixed(prefix, field), rule) from None
+        raise InputError(_prefixed(prefix, field), rule) from None
 
 
 def new_squat_job(
@@ -111,7 +118,7 @@ def new_squat_job(
     check_squat_request(session, org_id, ref, body, settings, prefix)
     request = body.model_dump(mode="json")
     request["vessel_ref"] = ref
-    job = Job.queued(org_id, "squat_study", request, len(body.offsets_m), settings.job_max_attempts,
+    job = Job.queued(org_id, KIND, request, len(body.offsets_m), settings.job_max_attempts,
                      squat_time_limit_s(body, settings))
     session.add(job)
     session.flush()
@@ -140,16 +147,13 @@ def job_out(job: Job, *, with_result: bool = True) -> dict[str, Any]:
         "finished_at": job.finished_at,
         "attempts": job.attempts,
         "batch_id": job.batch_id,
-        "error": job.error if job.status == "failed" else None,
+        "error": job.error if job.status == JobStatus.FAILED else None,
         "request": {k: v for k, v in job.request.items() if k != "vessel_ref"},
         "result": None,
     }
-    if with_result and job.status == "succeeded" and job.kind == "squat_study":
-        # the solver's summary (n_panels, ship, method, timings_s, ...) with the per-offset results
-        out["result"] = {**(job.result or {}), "offsets": [r.payload for r in job.offset_results]}
-    elif with_result and job.status == "succeeded":
-        # a campaign: counts, limits, matrices, timings (the cells are paged at .../cells)
-        out["result"] = job.result
+    if with_result and job.status == JobStatus.SUCCEEDED:
+        # a campaign's cells and a plan's departures are paged at their own routes
+        out["result"] = KINDS[JobKind(job.kind)].result(job)
     return out
 
 
@@ -161,11 +165,11 @@ def get_job(session: Session, org_id: str, job_id: str, kind: str | None = None)
     return job
 
 
-def job_not_found(job_id: str, kind: str | None = None) -> Problem:
+def job_not_found(job_id: str, kind: str | None = None) -> NotFound:
     """The 404 of a job the caller's organisation does not have (of that ``kind``)."""
-    what = {"squat_study": "squat study", "seakeeping_campaign": "seakeeping campaign",
-            "transit_plan": "transit plan"}.get(kind or "", "job")
-    return Problem(404, f"no {what} with id {job_id!r}")
+    spec = KINDS.get(kind) if kind else None
+    what = spec.label if spec else "job"
+    return NotFound(f"no {what} with id {job_id!r}")
 
 
 def list_jobs(
@@ -205,14 +209,14 @@ def cancel_job(session: Session, org_id: str, job_id: str) -> Job:
     now = utcnow()
     res = session.execute(
         update(Job)
-        .where(Job.id == job.id, Job.status.in_(("queued", "running")))
-        .values(status="cancelled", finished_at=now)
+        .where(Job.id == job.id, Job.status.in_(ACTIVE_STATUSES))
+        .values(status=JobStatus.CANCELLED, finished_at=now)
         .execution_options(synchronize_session=False)
     )
     session.commit()
     session.refresh(job)
-    if res.rowcount == 0 and job.status in TERMINAL_STATUSES and job.status != "cancelled":
-        raise Problem(409, f"job {job.id} already {job.status}; it cannot be cancelled", slug="job-finished")
+    if res.rowcount == 0 and job.status in TERMINAL_STATUSES and job.status != JobStatus.CANCELLED:
+        raise Conflict(f"job {job.id} already {job.status}; it cannot be cancelled", code="job-finished")
     if res.rowcount:
         from app.core.dispatch import revoke_job
 

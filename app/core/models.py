@@ -101,9 +101,8 @@ from sqlalchemy import (
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
 from sqlalchemy.types import TypeDecorator
 
-JOB_KINDS = ("squat_study", "seakeeping_campaign", "transit_plan")
-JOB_STATUSES = ("queued", "running", "succeeded", "failed", "cancelled")
-TERMINAL_STATUSES = ("succeeded", "failed", "cancelled")
+from .kinds import JobKind, JobStatus
+
 
 NAMING_CONVENTION = {
     "ix": "ix_%(table_name)s_%(column_0_N_name)s",
@@ -112,6 +111,11 @@ NAMING_CONVENTION = {
     "fk": "fk_%(table_name)s_%(column_0_name)s_%(referred_table_name)s",
     "pk": "pk_%(table_name)s",
 }
+
+
+def _sql_list(values) -> str:
+    """``'a', 'b'``: the values of an enum as an SQL list (the CHECK constraints on ``jobs``)."""
+    return ", ".join(f"'{v.value}'" for v in values)
 
 
 def utcnow() -> datetime:
@@ -210,7 +214,7 @@ class Job(Base):
     id: Mapped[str] = mapped_column(ID, primary_key=True, default=new_id)
     org_id: Mapped[str] = mapped_column(ForeignKey("organisations.id", ondelete="CASCADE"))
     kind: Mapped[str] = mapped_column(String(32))
-    status: Mapped[str] = mapped_column(String(16), default="queued")
+    status: Mapped[str] = mapped_column(String(16), default=JobStatus.QUEUED)
     request: Mapped[dict[str, Any]] = mapped_column(JSON)
     progress_done: Mapped[int] = mapped_column(Integer, default=0)
     progress_total: Mapped[int] = mapped_column(Integer, default=0)
@@ -237,8 +241,8 @@ class Job(Base):
     )
 
     __table_args__ = (
-        CheckConstraint("kind IN ('squat_study', 'seakeeping_campaign', 'transit_plan')", name="kind"),
-        CheckConstraint("status IN ('queued', 'running', 'succeeded', 'failed', 'cancelled')", name="status"),
+        CheckConstraint(f"kind IN ({_sql_list(JobKind)})", name="kind"),
+        CheckConstraint(f"status IN ({_sql_list(JobStatus)})", name="status"),
         # keyset pagination of an organisation's jobs of one kind, newest first
         Index(None, "org_id", "kind", "created_at", "id"),
         # the reaper's scan of queued/running jobs
@@ -249,7 +253,7 @@ class Job(Base):
     def queued(cls, org_id: str, kind: str, request: dict, progress_total: int, max_attempts: int,
                time_limit_s: int) -> "Job":
         """A new job waiting for a worker: nothing done of ``progress_total``, no attempt yet."""
-        return cls(org_id=org_id, kind=kind, status="queued", request=request, progress_done=0,
+        return cls(org_id=org_id, kind=kind, status=JobStatus.QUEUED, request=request, progress_done=0,
                    progress_total=progress_total, attempts=0, max_attempts=max_attempts,
                    time_limit_s=time_limit_s, created_at=utcnow())
 

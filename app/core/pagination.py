@@ -16,7 +16,7 @@ from datetime import datetime
 
 from sqlalchemy import Select, and_, or_
 
-from ..problems import validation_problem
+from solvers.errors import InputError
 
 
 def _encode(data: dict) -> str:
@@ -31,7 +31,7 @@ def _decode(token: str) -> dict:
             raise ValueError("not an object")
         return data
     except (binascii.Error, ValueError, UnicodeDecodeError):
-        raise validation_problem("page_token", "is not a token this service issued") from None
+        raise InputError("page_token", "is not a token this service issued") from None
 
 
 def encode_token(created_at: datetime, row_id: str) -> str:
@@ -48,7 +48,7 @@ def decode_name_token(token: str) -> str | None:
     data = _decode(token)
     if "n" in data:
         if not isinstance(data["n"], str):
-            raise validation_problem("page_token", "is not a token this service issued")
+            raise InputError("page_token", "is not a token this service issued")
         return data["n"]
     return None
 
@@ -63,7 +63,7 @@ def decode_index_token(key: str, token: str) -> int:
     """The index of an :func:`encode_index_token` token under ``key`` (422 on ``page_token`` otherwise)."""
     k = _decode(token).get(key)
     if not isinstance(k, int) or isinstance(k, bool) or k < 0:
-        raise validation_problem("page_token", "is not a token this service issued")
+        raise InputError("page_token", "is not a token this service issued")
     return k
 
 
@@ -75,7 +75,7 @@ def decode_token(token: str) -> tuple[datetime, str]:
         if created_at.tzinfo is None:
             raise ValueError("naive")
     except (binascii.Error, ValueError, KeyError, TypeError, UnicodeDecodeError):
-        raise validation_problem("page_token", "is not a token this service issued") from None
+        raise InputError("page_token", "is not a token this service issued") from None
     return created_at, row_id
 
 

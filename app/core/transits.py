@@ -48,14 +48,17 @@ from typing import Any
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
+from solvers.errors import InputError
+
 from .bounds import check_json_values
+from .errors import Conflict
+from .kinds import KINDS, JobKind, JobStatus
 from .models import Job, TransitDeparture
 from .pagination import decode_index_token, encode_index_token
-from ..problems import Problem, validation_problem
 from .settings import Settings
 
-KIND = "transit_plan"
-MAX_TIME_LIMIT_S = 12 * 3600
+KIND = JobKind.TRANSIT_PLAN
+MAX_TIME_LIMIT_S = KINDS[KIND].max_time_limit_s
 #: Most squat solves (leg x tide level) one plan may ask for.
 MAX_SQUAT_SOLVES = 2000
 #: Work of a squat level in a polyline section relative to a rectangular canal (panelled banks).
@@ -104,7 +107,6 @@ def check_legs_squat(transit) -> None:
     docstring), as ``InputError`` naming the leg's field (``route[i].speed_m_s``)."""
     from dataclasses import replace
 
-    from solvers.errors import InputError
     from solvers.hull.vessel import load_vessel
     from solvers.squat.study import prepare
     from solvers.transit.plan import LEVEL_MARGIN_M
@@ -165,28 +167,26 @@ def new_transit_job(session: Session, org_id: str, body: dict[str, Any], setting
                     prefix: str = "") -> Job:
     """A queued transit-plan job (added to the session, not committed). Raises 422 problems naming the
     field (``prefix`` + the definition's dotted field, e.g. ``route.0.length_m``)."""
-    from solvers.errors import InputError
-
     from . import vessels
 
     if not isinstance(body, dict):
-        raise validation_problem(prefix.rstrip(".") or "body", "must be a JSON object (a transit definition)")
+        raise InputError(prefix.rstrip(".") or "body", "must be a JSON object (a transit definition)")
     check_json_values(body, prefix.rstrip("."))
     vessel = body.get("vessel")
     if vessel is None:
-        raise validation_problem(f"{prefix}vessel", "is required")
+        raise InputError(f"{prefix}vessel", "is required")
     if not isinstance(vessel, str) or not vessel.strip():
-        raise validation_problem(f"{prefix}vessel", "must be a catalogue name or one of your vessel ids")
+        raise InputError(f"{prefix}vessel", "must be a catalogue name or one of your vessel ids")
     ref = vessels.resolve_ref(session, org_id, vessel, field=f"{prefix}vessel")
     try:
         transit = load_request(session, org_id, {**body, "vessel_ref": ref}, settings)
         check_legs_squat(transit)
     except InputError as exc:
-        raise validation_problem(prefix + vessels.api_field(exc.field),
+        raise InputError(prefix + vessels.api_field(exc.field),
                                  vessels.without_server_paths(exc.rule, settings)) from None
     solves = sum(squat_solves(transit))
     if solves > MAX_SQUAT_SOLVES:
-        raise validation_problem(f"{prefix}squat.tide_step_m", (
+        raise InputError(f"{prefix}squat.tide_step_m", (
             f"the plan needs {solves} squat solves (legs x tide levels of the lattice), more than the "
             f"{MAX_SQUAT_SOLVES} allowed: a coarser tide_step_m, fewer legs or a shorter window"))
     stored = dict(body)
@@ -201,9 +201,9 @@ def new_transit_job(session: Session, org_id: str, body: dict[str, Any], setting
 # ------------------------------------------------------------------ reading back
 
 def require_succeeded(job: Job) -> None:
-    if job.status != "succeeded":
-        raise Problem(409, f"transit plan {job.id} is {job.status}: its departures exist once it has succeeded",
-                      slug="plan-not-finished", title="Transit plan not finished")
+    if job.status != JobStatus.SUCCEEDED:
+        raise Conflict(f"transit plan {job.id} is {job.status}: its departures exist once it has succeeded",
+                       code="plan-not-finished", title="Transit plan not finished")
 
 
 def departure_out(row: TransitDeparture) -> dict[str, Any]:

@@ -25,8 +25,6 @@ from typing import Any
 
 from solvers.errors import InputError, LimitError
 
-from ..problems import validation_problem
-
 log = logging.getLogger("fairway.api")
 
 #: Address space of the checking process, bytes: a 2M-facet mesh (the reader's limit) needs about 2 GiB.
@@ -57,7 +55,7 @@ def _check_in_child(definition: dict[str, Any]) -> tuple:
     try:
         from solvers.hull.vessel import load_vessel
 
-        from .vessels import compute_hydrostatics
+        from .jsonable import compute_hydrostatics
 
         loaded = load_vessel(definition)
         return ("ok", compute_hydrostatics(loaded), getattr(loaded, "name", None))
@@ -116,8 +114,8 @@ def check_vessel(definition: dict[str, Any]) -> tuple[dict[str, Any], str | None
         out = _executor().submit(_check_in_child, definition).result(timeout=TIME_S)
     except FutureTimeout:
         reset()
-        raise validation_problem("mesh", f"checking the mesh took longer than {TIME_S:g} s; "
-                                 "send a coarser mesh") from None
+        raise InputError("mesh", f"checking the mesh took longer than {TIME_S:g} s; "
+                         "send a coarser mesh") from None
     except BrokenProcessPool:
         log.warning("the mesh-checking process died (memory limit %d bytes?)", MEMORY_BYTES)
         reset()
@@ -126,6 +124,6 @@ def check_vessel(definition: dict[str, Any]) -> tuple[dict[str, Any], str | None
         return out[1], out[2]
     if out[0] == "memory":
         reset()  # a MemoryError may leave the child's heap fragmented: start afresh
-        raise validation_problem("mesh", f"checking the mesh needs more than the {MEMORY_BYTES / 2**30:g} GiB "
-                                 "of memory allowed; send a coarser mesh")
+        raise InputError("mesh", f"checking the mesh needs more than the {MEMORY_BYTES / 2**30:g} GiB "
+                         "of memory allowed; send a coarser mesh")
     raise (LimitError if out[0] == "limit" else InputError)(out[1], out[2])

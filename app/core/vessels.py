@@ -23,13 +23,11 @@ import functools
 import hashlib
 import json
 import logging
-import math
 import os
 import re
 import shutil
 import time
 import uuid
-from dataclasses import asdict, is_dataclass
 from pathlib import Path
 from typing import Any
 
@@ -39,8 +37,9 @@ from sqlalchemy.orm import Session
 from solvers.errors import InputError
 
 from .bounds import check_json_values
+from .errors import NotFound, Unavailable
+from .jsonable import compute_hydrostatics, jsonable
 from .models import Job, Vessel, utcnow
-from ..problems import Problem, validation_problem
 from .settings import Settings
 
 log = logging.getLogger("fairway.api")
@@ -87,7 +86,7 @@ def catalogue_listed(name: str) -> dict[str, Any]:
     with ``available: false`` and no hydrostatics (a list must not fail for one missing hull)."""
     try:
         return catalogue_out(name)
-    except Problem:
+    except Unavailable:
         from solvers.hull.vessel import CATALOGUE_DIR
 
         definition = jsonable(json.loads((CATALOGUE_DIR / f"{name}.json").read_text()))
@@ -95,46 +94,17 @@ def catalogue_listed(name: str) -> dict[str, Any]:
                 "available": False, "mesh_sha256": None, "created_at": None}
 
 
-# --- hydrostatics ------------------------------------------------------------
-
-def jsonable(value: Any) -> Any:
-    """Plain JSON data from solver output (dataclasses, numpy scalars/arrays); inf/NaN -> None."""
-    if is_dataclass(value) and not isinstance(value, type):
-        value = asdict(value)
-    elif hasattr(value, "as_dict") and callable(value.as_dict):
-        value = value.as_dict()
-    elif hasattr(value, "to_dict") and callable(value.to_dict):
-        value = value.to_dict()
-    if isinstance(value, dict):
-        return {str(k): jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [jsonable(v) for v in value]
-    if hasattr(value, "tolist"):  # numpy
-        return jsonable(value.tolist())
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, (str, int, bool)) or value is None:
-        return value
-    return str(value)
-
-
-def compute_hydrostatics(loaded) -> dict[str, Any]:
-    """Hydrostatics of a loaded ``solvers.hull.vessel.Vessel`` upright at its design draught and KG,
-    as JSON data (``solvers.hull.hydrostatics.Hydrostatics`` fields: SI, names carry units)."""
-    return jsonable(loaded.hydrostatics())
-
-
 # --- definitions and meshes ----------------------------------------------------
 
 def refuse_server_paths(definition: Any, field: str = "", depth: int = 0) -> None:
     """422 if any string in the definition names a file (keys like mesh, path, file)."""
     if depth > MAX_DEFINITION_DEPTH:
-        raise validation_problem(field or "body", f"nested deeper than {MAX_DEFINITION_DEPTH} levels")
+        raise InputError(field or "body", f"nested deeper than {MAX_DEFINITION_DEPTH} levels")
     if isinstance(definition, dict):
         for k, v in definition.items():
             sub = f"{field}.{k}" if field else str(k)
             if isinstance(v, str) and _PATH_KEYS.search(str(k)):
-                raise validation_problem(
+                raise InputError(
                     sub, "a request may not name a file on the server; upload the mesh as the multipart part 'mesh'"
                 )
             refuse_server_paths(v, sub, depth + 1)
@@ -146,7 +116,7 @@ def refuse_server_paths(definition: Any, field: str = "", depth: int = 0) -> Non
 def mesh_extension(filename: str | None) -> str:
     m = _EXT_RE.search(filename or "")
     if not m:
-        raise validation_problem(
+        raise InputError(
             "mesh", f"file name must end in one of {', '.join(MESH_EXTENSIONS)} (optionally .gz), got {filename!r}"
         )
     return m.group(1).lower() + (m.group(2) or "").lower()
@@ -162,7 +132,7 @@ def stage_mesh(settings: Settings, data: bytes, filename: str | None) -> tuple[P
     """Write an upload to its own staging folder; returns (its path, the reference it will be stored as)."""
     ext = mesh_extension(filename)
     if not data:
-        raise validation_problem("mesh", "the uploaded file is empty")
+        raise InputError("mesh", "the uploaded file is empty")
     incoming = settings.meshes_dir / INCOMING
     _remove_stale(incoming)
     folder = incoming / uuid.uuid4().hex
@@ -253,7 +223,7 @@ MESH_REFERENCE_RULE = ("not a mesh your organisation uploaded; upload the file a
 def own_mesh_reference(session: Session, org_id: str, ref: Any, settings: Settings) -> str:
     """The sha256 of ``ref`` ({sha256, ext}) when the organisation uploaded that mesh and it is
     still stored; else a 422 on ``hull.mesh`` that says the same for every other reference."""
-    refused = validation_problem("hull.mesh", MESH_REFERENCE_RULE)
+    refused = InputError("hull.mesh", MESH_REFERENCE_RULE)
     if not isinstance(ref, dict) or set(ref) != {"sha256", "ext"}:
         raise refused
     try:
@@ -274,9 +244,9 @@ def create_vessel(
     settings: Settings,
     upload: tuple[str | None, bytes] | None = None,
 ) -> Vessel:
-    """Validate, load and store a vessel (added to the session, not committed). Raises 422 problems."""
+    """Validate, load and store a vessel (added to the session, not committed). Raises InputError (422)."""
     if not isinstance(definition, dict):
-        raise validation_problem("body", "a vessel definition must be a JSON object")
+        raise InputError("body", "a vessel definition must be a JSON object")
     refuse_server_paths(definition)
     check_json_values(definition)
     definition = dict(definition)
@@ -289,9 +259,9 @@ def create_vessel(
         if hull is None:
             hull = {}
         if not isinstance(hull, dict):
-            raise validation_problem("hull", "must be an object")
+            raise InputError("hull", "must be an object")
         if "parametric" in hull:
-            raise validation_problem("mesh", "a parametric hull takes no mesh file")
+            raise InputError("mesh", "a parametric hull takes no mesh file")
         staged, ref = stage_mesh(settings, upload[1], upload[0])
         definition["hull"] = {**hull, "mesh": ref}
         mesh_sha = ref["sha256"]
@@ -305,7 +275,7 @@ def create_vessel(
             hydro, loaded_name = check_upload(definition, settings, staged)
         name = definition.get("name") or loaded_name or "vessel"
         if not isinstance(name, str) or not name.strip() or len(name) > 200:
-            raise validation_problem("name", "must be a non-empty string of at most 200 characters")
+            raise InputError("name", "must be a non-empty string of at most 200 characters")
         if staged is not None:
             publish_mesh(settings, staged, definition["hull"]["mesh"])
             staged = None
@@ -348,7 +318,7 @@ def resolve_ref(session: Session, org_id: str, ref: str, *, field: str = "vessel
         return {"catalogue": ref}
     if get_own_vessel(session, org_id, ref) is not None:
         return {"id": ref}
-    raise validation_problem(field, f"{ref!r} is neither a catalogue vessel nor one of your vessel ids")
+    raise InputError(field, f"{ref!r} is neither a catalogue vessel nor one of your vessel ids")
 
 
 @functools.lru_cache(maxsize=16)
@@ -359,9 +329,9 @@ def _catalogue_vessel(name: str):
         return load_vessel(name)
     except MissingHullData as exc:  # the rule lists the folders looked in: the log's, not the answer's
         log.warning("catalogue vessel %r: %s", name, exc.rule)
-        raise Problem(503, f"catalogue vessel {name!r} needs hull data that is not installed on this server "
-                      "(FAIRWAY_HULL_DATA; see README)", slug="hull-data-missing",
-                      title="Hull data not installed") from None
+        raise Unavailable(f"catalogue vessel {name!r} needs hull data that is not installed on this server "
+                          "(FAIRWAY_HULL_DATA; see README)", code="hull-data-missing",
+                          title="Hull data not installed") from None
 
 
 def load_ref(session: Session, org_id: str, ref: dict[str, str], settings: Settings):
@@ -473,5 +443,5 @@ def list_vessels(session: Session, org_id: str, page_size: int, page_token: str 
     return {"items": items + [vessel_out(r) for r in rows], "next_page_token": token}
 
 
-def not_found(vessel_id: str) -> Problem:
-    return Problem(404, f"no vessel with id {vessel_id!r}")
+def not_found(vessel_id: str) -> NotFound:
+    return NotFound(f"no vessel with id {vessel_id!r}")

@@ -19,6 +19,7 @@ from pydantic import AliasChoices, ConfigDict, Field, ValidationInfo, field_vali
 from solvers.squat.canal import MAX_CANAL_DEPTH_M, MAX_CANAL_WIDTH_M, MAX_SECTION_POINTS
 from solvers.squat.speeds import MAX_FREE_SURFACE_SPEEDS, MAX_SPEED_M_S, MAX_SPEEDS
 
+from ..core.canal import canal_for_solver
 from .common import MeshSize, StrictModel, finite_within, positive_or_inf_at_most
 
 #: ``method`` of a squat study (``solvers.squat.study.METHODS``).
@@ -61,12 +62,7 @@ class Canal(StrictModel):
 
     def for_solver(self) -> dict:
         """The canal with ``"inf"`` as ``float('inf')`` (not JSON-serialisable)."""
-        if self.points_y_z_m is not None:
-            return {"points_y_z_m": [list(p) for p in self.points_y_z_m]}
-        return {
-            "width_m": float(self.width_m),
-            "depth_m": float(self.depth_m),
-        }
+        return canal_for_solver(self.model_dump(mode="json"))
 
 
 #: The OpenAPI examples of a squat-study body (schemathesis' examples phase sends them).

@@ -250,10 +250,10 @@ def test_a_new_organisation_lists_the_catalogue_then_its_own_vessels(service, ba
 
 def test_a_catalogue_vessel_without_its_hull_data_is_listed_unavailable(service, real_solver, monkeypatch):
     from app.core import vessels
-    from app.problems import Problem
+    from app.core.errors import Unavailable
 
     def missing(name):
-        raise Problem(503, "not installed", slug="hull-data-missing")
+        raise Unavailable("not installed", code="hull-data-missing")
 
     monkeypatch.setattr(vessels, "catalogue_out", missing)
     items = service.client.get("/v1/vessels?source=catalogue", headers=service.h()).json()["items"]

@@ -276,6 +276,7 @@ def broadcasting_celery(request, monkeypatch):
     from celery import Celery
 
     from app.core import dispatch
+    from app.core.kinds import KINDS, JobKind
     from tests.conftest import require
 
     broker = "memory://"
@@ -287,7 +288,7 @@ def broadcasting_celery(request, monkeypatch):
     app.conf.update(task_default_queue=queue, task_ignore_result=True, worker_hijack_root_logger=False)
     app.ran = []
 
-    @app.task(name=dispatch.TASKS["squat_study"], shared=False)  # shared tasks join every later app
+    @app.task(name=KINDS[JobKind.SQUAT_STUDY].task, shared=False)  # shared tasks join every later app
     def run_squat_study(job_id):
         app.ran.append(job_id)
 
