@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import json
 
-from .problems import MEDIA_TYPE, Problem, problem_body
 from .core.settings import Settings
+from .problems import MEDIA_TYPE, Problem, problem_body
 
 
 class BodyLimitMiddleware:

@@ -27,8 +27,8 @@ import logging
 import math
 import time
 
-from .problems import MEDIA_TYPE, Problem, problem_body
 from .core.settings import Settings
+from .problems import MEDIA_TYPE, Problem, problem_body
 
 log = logging.getLogger("fairway.api")
 

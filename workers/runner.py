@@ -134,9 +134,8 @@ def _give_back(lease: Lease, job_id: str) -> None:
     """Shutdown: release the job and send it again so that the next worker starts it at once."""
     from sqlalchemy import select
 
-    from app.core.models import Job
-
     from app.core.dispatch import DispatchError, send
+    from app.core.models import Job
 
     try:
         lease.release()

@@ -11,10 +11,10 @@ from .. import idempotency
 from ..core import campaigns, jobs, transits
 from ..core.kinds import JobKind
 from ..core.models import Batch, utcnow
+from ..core.settings import Settings
 from ..problems import Problem, field_errors, responses, validation_problem
 from ..schemas.batches import BatchCreated, BatchOut, BatchRequest
 from ..schemas.squat import SquatStudyRequest
-from ..core.settings import Settings
 from .deps import Principal, current_principal, get_session, get_settings, idempotency_key
 
 router = APIRouter(prefix="/v1/batches", tags=["batches"])

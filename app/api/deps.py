@@ -7,8 +7,8 @@ from __future__ import annotations
 from fastapi import Depends, Header, Query, Request
 
 from ..auth import Principal, current_principal, get_session
-from ..problems import validation_problem
 from ..core.settings import Settings
+from ..problems import validation_problem
 
 __all__ = ["Principal", "current_principal", "get_session", "get_settings", "page_size", "idempotency_key"]
 

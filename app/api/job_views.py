@@ -10,9 +10,9 @@ from sqlalchemy import and_
 from sqlalchemy.orm import Session, joinedload
 from starlette.concurrency import run_in_threadpool
 
+from ..auth import api_key_header, authenticate, authenticate_with
 from ..core import jobs
 from ..core.kinds import KINDS, JobKind, JobStatus
-from ..auth import api_key_header, authenticate, authenticate_with
 from ..core.models import ApiKey, Job
 from ..problems import responses, validation_problem
 from ..schemas.common import JobOut, JobPage

@@ -23,10 +23,10 @@ from sqlalchemy.orm import Session
 
 from ..core import campaigns, jobs
 from ..core.kinds import KINDS
+from ..core.settings import Settings
 from ..problems import responses
 from ..schemas.common import JobCreated, JobOut
 from ..schemas.seakeeping import CAMPAIGN_BODY_DOC, EXAMPLE_CAMPAIGN, CampaignCellPage, CampaignLimits
-from ..core.settings import Settings
 from .deps import Principal, current_principal, get_session, get_settings, idempotency_key, page_size
 from .job_views import accept_job, add_job_views
 

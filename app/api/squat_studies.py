@@ -6,10 +6,10 @@ from sqlalchemy.orm import Session
 
 from ..core import jobs
 from ..core.kinds import KINDS, JobKind
+from ..core.settings import Settings
 from ..problems import responses
 from ..schemas.common import JobCreated
 from ..schemas.squat import SquatStudyRequest
-from ..core.settings import Settings
 from .deps import Principal, current_principal, get_session, get_settings, idempotency_key
 from .job_views import accept_job, add_job_views
 

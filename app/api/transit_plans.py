@@ -24,10 +24,10 @@ from sqlalchemy.orm import Session
 
 from ..core import jobs, transits
 from ..core.kinds import KINDS
+from ..core.settings import Settings
 from ..problems import responses
 from ..schemas.common import JobCreated, JobOut
 from ..schemas.transits import EXAMPLE_TRANSIT, TRANSIT_BODY_DOC, TransitDeparturePage
-from ..core.settings import Settings
 from .deps import Principal, current_principal, get_session, get_settings, idempotency_key, page_size
 from .job_views import accept_job, add_job_views
 

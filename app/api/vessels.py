@@ -10,9 +10,9 @@ from sqlalchemy.orm import Session
 
 from .. import idempotency
 from ..core import vessels
+from ..core.settings import Settings
 from ..problems import JSON_HINT, Problem, not_json_rule, responses, validation_problem
 from ..schemas.vessels import CatalogueList, VesselOut, VesselPage
-from ..core.settings import Settings
 from .deps import Principal, current_principal, get_session, get_settings, idempotency_key, page_size
 
 router = APIRouter(tags=["vessels"])

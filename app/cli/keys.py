@@ -29,8 +29,8 @@ def register(subparsers) -> None:
 
 def _session():
     from ..core.db import session_scope
-    from ..migrate import upgrade
     from ..core.settings import load_settings
+    from ..migrate import upgrade
 
     settings = load_settings()
     upgrade(settings.database_url_resolved)

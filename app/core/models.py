@@ -103,7 +103,6 @@ from sqlalchemy.types import TypeDecorator
 
 from .kinds import JobKind, JobStatus
 
-
 NAMING_CONVENTION = {
     "ix": "ix_%(table_name)s_%(column_0_N_name)s",
     "uq": "uq_%(table_name)s_%(column_0_N_name)s",

@@ -16,8 +16,8 @@ def test_the_api_literals_are_the_enums():
 
 
 def test_every_kind_has_a_task_the_workers_register():
-    from workers.celery_app import app
     from workers import tasks  # noqa: F401  (registers the tasks)
+    from workers.celery_app import app
 
     assert set(KINDS) == set(JobKind)
     assert all(KINDS[k].kind is k for k in JobKind)
