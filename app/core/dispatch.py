@@ -36,6 +36,7 @@ def producer():
             _producer = app
         return _producer
 
+
 #: How long :func:`broker_ok` waits for the broker, s.
 BROKER_CHECK_TIMEOUT_S = 2.0
 

@@ -157,7 +157,7 @@ def job_out(job: Job, *, with_result: bool = True) -> dict[str, Any]:
     return out
 
 
-def get_job(session: Session, org_id: str, job_id: str, kind: str | None = None) -> Job:
+def get_job(session: Session, org_id: str, job_id: str, kind: JobKind | None = None) -> Job:
     """The organisation's job, else 404 (another organisation's job is not found either)."""
     job = session.get(Job, job_id)
     if job is None or job.org_id != org_id or (kind is not None and job.kind != kind):
@@ -165,7 +165,7 @@ def get_job(session: Session, org_id: str, job_id: str, kind: str | None = None)
     return job
 
 
-def job_not_found(job_id: str, kind: str | None = None) -> NotFound:
+def job_not_found(job_id: str, kind: JobKind | None = None) -> NotFound:
     """The 404 of a job the caller's organisation does not have (of that ``kind``)."""
     spec = KINDS.get(kind) if kind else None
     what = spec.label if spec else "job"
@@ -175,7 +175,7 @@ def job_not_found(job_id: str, kind: str | None = None) -> NotFound:
 def list_jobs(
     session: Session,
     org_id: str,
-    kind: str,
+    kind: JobKind,
     *,
     page_size: int,
     page_token: str | None,

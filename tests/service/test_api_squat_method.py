@@ -291,3 +291,12 @@ def test_the_edges_name_the_solvers_methods_and_grid():
     field = SquatStudyRequest.model_fields["drift_deg"]
     assert [m.ge for m in field.metadata if hasattr(m, "ge")] == [-MAX_DRIFT_DEG]
     assert [m.le for m in field.metadata if hasattr(m, "le")] == [MAX_DRIFT_DEG]
+
+
+def test_the_free_surface_work_unit_is_the_default_grid():
+    """``DEFAULT_GRID_CELLS`` (the core's unit of free-surface work) is the schema's default grid."""
+    from app.core.jobs import DEFAULT_GRID_CELLS
+    from app.schemas.squat import FreeSurfaceGrid
+
+    grid = FreeSurfaceGrid()
+    assert grid.cells_per_lpp * grid.cells_per_beam == DEFAULT_GRID_CELLS
