@@ -16,12 +16,15 @@ def test_the_api_literals_are_the_enums():
 
 
 def test_every_kind_has_a_task_the_workers_register():
-    from workers import tasks  # noqa: F401  (registers the tasks)
-    from workers.celery_app import app
-
     assert set(KINDS) == set(JobKind)
     assert all(KINDS[k].kind is k for k in JobKind)
-    assert {spec.task for spec in KINDS.values()} <= set(app.tasks)
+    # in a child: the workers' tasks are shared, importing them here would add them to every later
+    # Celery app of this process (test_workers.py's stand-in apps)
+    code = ("import sys, workers.tasks; from workers.celery_app import app; from app.core.kinds import KINDS; "
+            "missing = [s.task for s in KINDS.values() if s.task not in app.tasks]; print(missing); "
+            "sys.exit(1 if missing else 0)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stdout + out.stderr
 
 
 def test_statuses_split_into_active_and_terminal():
