@@ -27,6 +27,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from app.core.kinds import JobStatus
+
 from .config import WorkerSettings, load_worker_settings
 from .heartbeat import Heartbeat
 from .jobstate import JobCancelled, Lease, LeaseLost, claim
@@ -76,8 +78,8 @@ def run_job(job_id: str, body: Body, *, task_id: str | None = None,
     from celery.exceptions import SoftTimeLimitExceeded
     from sqlalchemy import select
 
-    from app.db import database
-    from app.models import Job
+    from app.core.db import database
+    from app.core.models import Job
     from solvers.errors import InputError
 
     settings = settings or load_worker_settings()
@@ -100,13 +102,13 @@ def run_job(job_id: str, body: Body, *, task_id: str | None = None,
             return "detached"
         lease.succeed(summary)
         log.info("job %s succeeded", job_id)
-        return "succeeded"
+        return JobStatus.SUCCEEDED
     except SystemExit:  # the pool process is being stopped (billiard turns SIGTERM into SystemExit)
         _give_back(lease, job_id)
         raise
     except JobCancelled:
         log.info("job %s cancelled: attempt %d stopped", job_id, lease.attempt)
-        return "cancelled"
+        return JobStatus.CANCELLED
     except LeaseLost as exc:
         log.warning("%s", exc)
         return "lost"
@@ -125,16 +127,15 @@ def run_job(job_id: str, body: Body, *, task_id: str | None = None,
         log.info("job %s failed (%s) but was taken over: %s", job_id, reason, exc)
         return "lost"
     log.info("job %s failed: %s", job_id, reason)
-    return "failed"
+    return JobStatus.FAILED
 
 
 def _give_back(lease: Lease, job_id: str) -> None:
     """Shutdown: release the job and send it again so that the next worker starts it at once."""
     from sqlalchemy import select
 
-    from app.models import Job
-
-    from .dispatch import DispatchError, send
+    from app.core.dispatch import DispatchError, send
+    from app.core.models import Job
 
     try:
         lease.release()

@@ -1,30 +1,32 @@
 """Celery tasks: thin wrappers, one per job kind, around :func:`workers.runner.run_job`.
 
-Time limits come with each message (``workers.dispatch``); acks are late and a
+Time limits come with each message (``app.core.dispatch``); acks are late and a
 lost pool process rejects its message (``workers.celery_app``). Tasks never
 raise for a job's own failure: the outcome is in the ``jobs`` row.
 """
 from __future__ import annotations
 
+from app.core.kinds import KINDS, JobKind
+
 from .celery_app import app
 from .runner import run_job
 
 
-@app.task(name="fairway.run_squat_study", bind=True)
+@app.task(name=KINDS[JobKind.SQUAT_STUDY].task, bind=True)
 def run_squat_study(self, job_id: str) -> str:
     from . import squat
 
     return run_job(job_id, squat.run, task_id=self.request.id)
 
 
-@app.task(name="fairway.run_seakeeping_campaign", bind=True)
+@app.task(name=KINDS[JobKind.SEAKEEPING_CAMPAIGN].task, bind=True)
 def run_seakeeping_campaign(self, job_id: str) -> str:
     from . import seakeeping
 
     return run_job(job_id, seakeeping.run, task_id=self.request.id)
 
 
-@app.task(name="fairway.run_transit_plan", bind=True)
+@app.task(name=KINDS[JobKind.TRANSIT_PLAN].task, bind=True)
 def run_transit_plan(self, job_id: str) -> str:
     from . import transit
 

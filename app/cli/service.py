@@ -182,19 +182,21 @@ def cmd_status(args) -> int:
     """Print the census and every worker process row, and the queued / running jobs."""
     from sqlalchemy import func, select
 
-    from app.db import database
-    from app.models import Job
-    from workers.liveness import census, processes
+    from app.core.census import census
+    from app.core.db import database
+    from app.core.kinds import ACTIVE_STATUSES, JobStatus
+    from app.core.models import Job
+    from workers.liveness import processes
 
     settings = _settings()
     db = database(settings)
     c = census(db, settings.queue, settings.heartbeat_timeout_s)
     with db.engine.connect() as conn:
-        jobs = dict(conn.execute(select(Job.status, func.count()).where(Job.status.in_(("queued", "running")))
+        jobs = dict(conn.execute(select(Job.status, func.count()).where(Job.status.in_(ACTIVE_STATUSES))
                                  .group_by(Job.status)).all())
     print(f"workers: {c.status}: {c.alive} alive on queue {settings.queue!r} "
           f"({c.busy} busy, {c.idle} idle, {c.warming} warming up)")
-    print(f"jobs: {jobs.get('queued', 0)} queued, {jobs.get('running', 0)} running")
+    print(f"jobs: {jobs.get(JobStatus.QUEUED, 0)} queued, {jobs.get(JobStatus.RUNNING, 0)} running")
     for r in processes(db, settings.heartbeat_timeout_s):
         life = "alive" if r["alive"] else "dead "
         job = f" job {r['job_id']}" if r["job_id"] else ""
@@ -254,7 +256,7 @@ def _starting_row(settings):
     Celery says the worker is ready and a pool process has its own row (``stop_when_replaced``)."""
     from celery.signals import worker_ready
 
-    from app.db import database
+    from app.core.db import database
     from workers.liveness import WorkerBeat
     from workers.runner import worker_name
 
@@ -388,7 +390,7 @@ class WorkerSupervisor:
 
 
 def _warm_api_checks() -> None:
-    """The API checks a squat study's vessel and canal with the solver (``app.vessels.squat_solver_checks``):
+    """The API checks a squat study's vessel and canal with the solver (``app.core.vessels.squat_solver_checks``):
     compile those hull kernels now, in a thread, rather than in the first submission (47.6 s on a fresh
     install, docs/performance.md). From the cache: about a second."""
     import threading
