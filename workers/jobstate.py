@@ -37,7 +37,7 @@ from datetime import timedelta
 from sqlalchemy import and_, func, or_, select, update
 from sqlalchemy.engine import Connection
 
-from app.db import Database
+from app.db import Database, upsert
 from app.models import Job, SquatOffsetResult, utcnow
 
 jobs = Job.__table__
@@ -142,7 +142,7 @@ class Lease:
         }
         with self.db.engine.begin() as conn:
             self._fenced_update(conn, heartbeat_at=utcnow())
-            upsert(conn, values)
+            upsert(conn, offset_results, values, ["job_id", "offset_index"])
 
     def succeed(self, summary: dict | None = None) -> None:
         now = utcnow()
@@ -160,13 +160,6 @@ class Lease:
     def fail(self, reason: str) -> None:
         now = utcnow()
         self._write(status="failed", error=_reason(reason), finished_at=now, heartbeat_at=now)
-
-
-def upsert(conn: Connection, values: dict) -> None:
-    """INSERT ... ON CONFLICT (job_id, offset_index) DO UPDATE, on SQLite and PostgreSQL."""
-    from app.db import upsert as upsert_row
-
-    upsert_row(conn, offset_results, values, ["job_id", "offset_index"])
 
 
 @dataclass(frozen=True)

@@ -43,6 +43,7 @@ from typing import Any
 
 import numpy as np
 
+from app.db import upsert
 from app.models import PlotDatum
 
 HISTORY_REALISATION = 0
@@ -142,18 +143,16 @@ def transit_clearance_payload(transit, evaluation: dict, max_cells: int = MAX_CL
 
 # ------------------------------------------------------------------ storage
 
-def upsert(conn, job_id: str, name: str, payload: dict) -> None:
-    """INSERT ... ON CONFLICT (job_id, name) DO UPDATE on SQLite and PostgreSQL (``conn`` in a
-    transaction the caller fences)."""
+def write_row(conn, job_id: str, name: str, payload: dict) -> None:
+    """Upsert the row (job_id, name) with ``payload`` (``conn`` in a transaction the caller fences)."""
     from app.models import utcnow
 
     from .jobstate import jsonable
-    from .seakeeping import _upsert
 
     if len(name) > MAX_NAME_CHARS:
         raise ValueError(f"plot data name longer than {MAX_NAME_CHARS} characters: {name!r}")
-    _upsert(conn, PlotDatum.__table__, {"job_id": job_id, "name": name, "payload": jsonable(payload),
-                                        "created_at": utcnow()}, ["job_id", "name"])
+    upsert(conn, PlotDatum.__table__, {"job_id": job_id, "name": name, "payload": jsonable(payload),
+                                       "created_at": utcnow()}, ["job_id", "name"])
 
 
 def save_rows(lease, rows: dict[str, dict]) -> None:
@@ -163,4 +162,4 @@ def save_rows(lease, rows: dict[str, dict]) -> None:
     with lease.db.engine.begin() as conn:
         lease._fenced_update(conn, heartbeat_at=utcnow())
         for name, payload in rows.items():
-            upsert(conn, lease.job_id, name, payload)
+            write_row(conn, lease.job_id, name, payload)

@@ -57,7 +57,7 @@ import logging
 import time
 from typing import Any
 
-from app.db import upsert as _upsert  # INSERT ... ON CONFLICT on SQLite and PostgreSQL
+from app.db import upsert
 
 from .runner import DETACHED, JobContext, JobFailure, internal_error
 
@@ -135,9 +135,9 @@ def save_realisation(lease, cell_index: int, realisation_index: int, seed, recor
     done = (select(func.count()).select_from(table)
             .where(table.c.job_id == lease.job_id, _this_engine(table.c.record)).scalar_subquery())
     with lease.db.engine.begin() as conn:
-        _upsert(conn, table, values, ["job_id", "cell_index", "realisation_index"])
+        upsert(conn, table, values, ["job_id", "cell_index", "realisation_index"])
         for name, payload in (plot_rows or {}).items():
-            plot_data.upsert(conn, lease.job_id, name, payload)
+            plot_data.write_row(conn, lease.job_id, name, payload)
         lease._fenced_update(conn, heartbeat_at=utcnow(), progress_done=done)
 
 
@@ -209,9 +209,9 @@ def summarise(lease, campaign) -> dict[str, Any]:
     with lease.db.engine.begin() as conn:
         lease._fenced_update(conn, heartbeat_at=utcnow())
         for cell, s in zip(campaign.cells, summaries):
-            _upsert(conn, table, {"job_id": lease.job_id, "cell_index": cell.index, "kg_m": cell.kg_m,
-                                  "hs_m": cell.hs_m, "tz_s": cell.tz_s, "heading_deg": cell.heading_deg,
-                                  "summary": jsonable(s)}, ["job_id", "cell_index"])
+            upsert(conn, table, {"job_id": lease.job_id, "cell_index": cell.index, "kg_m": cell.kg_m,
+                                 "hs_m": cell.hs_m, "tz_s": cell.tz_s, "heading_deg": cell.heading_deg,
+                                 "summary": jsonable(s)}, ["job_id", "cell_index"])
     records = [rec for _c, _r, rec in rows]
     return {
         "n_cells": len(campaign.cells),

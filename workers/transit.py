@@ -88,7 +88,7 @@ def save(ctx: JobContext, departures: list[dict], clearance: dict) -> None:
     from app.models import PlotDatum, TransitDeparture, utcnow
 
     from .jobstate import jsonable
-    from .plot_data import upsert
+    from .plot_data import write_row
 
     table = TransitDeparture.__table__
     rows = [{"job_id": ctx.job_id, "departure_index": i, "go": bool(d["go"]), "payload": jsonable(d)}
@@ -98,4 +98,4 @@ def save(ctx: JobContext, departures: list[dict], clearance: dict) -> None:
         conn.execute(delete(table).where(table.c.job_id == ctx.job_id))
         if rows:
             conn.execute(table.insert(), rows)
-        upsert(conn, ctx.job_id, PlotDatum.TRANSIT_CLEARANCE, clearance)
+        write_row(conn, ctx.job_id, PlotDatum.TRANSIT_CLEARANCE, clearance)
