@@ -17,6 +17,9 @@ body receives a :class:`JobContext` (the job's request, the lease and a
 * body returns :data:`DETACHED` -> stays ``running``, waiting (``Lease.wait``): the
   body handed the work to other tasks that finish the job under the same lease
   (a campaign's chord, ``workers/seakeeping.py``)
+
+The exceptions' part of this is :class:`Outcome`, which the campaign's own tasks
+(a realisation, the aggregation) use as well.
 """
 from __future__ import annotations
 
@@ -70,15 +73,83 @@ def internal_error(job_id: str, where: str = "") -> str:
 DETACHED = object()
 
 
+class Outcome:
+    """Context manager: how an exception of a task's work under ``lease`` becomes the job's outcome
+    (module docstring); :attr:`status` says what happened ("cancelled", "lost", "failed"; empty
+    while the block has raised nothing).
+
+    ``where`` (the part of the job this task runs: ``cell 0, realisation 1``) is named in every
+    reason, ``stage`` (a step of the job: ``aggregation``) in stated and internal ones; ``time_limit``
+    is the reason for a soft time limit (None: an unexpected exception like any other);
+    ``field`` maps an input error's field to the request's terms; ``give_back=False`` lets a
+    stopping pool process leave the job as it is (the reaper takes it back).
+    """
+
+    def __init__(self, lease: Lease, *, what: str = "job", where: str = "", stage: str = "",
+                 time_limit: str | None = None, field: Callable[[str], str] = str, give_back: bool = True):
+        self.lease = lease
+        self.what = what
+        self.where = where
+        self.stage = stage
+        self.time_limit = time_limit
+        self.field = field
+        self.give_back = give_back
+        self.status = ""
+
+    def __enter__(self) -> Outcome:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> bool:
+        if exc is None or not isinstance(exc, Exception):
+            if isinstance(exc, SystemExit) and self.give_back:  # billiard turns SIGTERM into SystemExit
+                _give_back(self.lease, self.lease.job_id)
+            return False
+        job = f"{self.what} {self.lease.job_id}"
+        at = f" ({self.where})" if self.where else ""
+        if isinstance(exc, JobCancelled):
+            log.info("%s cancelled: attempt %d stopped%s", job, self.lease.attempt, at)
+            self.status = "cancelled"
+            return True
+        if isinstance(exc, LeaseLost):
+            log.warning("%s", exc)
+            self.status = "lost"
+            return True
+        reason = self._reason(exc)
+        try:
+            self.lease.fail(reason)
+        except (JobCancelled, LeaseLost) as lost:
+            log.info("%s failed (%s) but was taken over: %s", job, reason, lost)
+            self.status = "lost"
+            return True
+        log.info("%s failed: %s", job, reason)
+        self.status = "failed"
+        return True
+
+    def _reason(self, exc: Exception) -> str:
+        from celery.exceptions import SoftTimeLimitExceeded
+
+        from solvers.errors import InputError
+
+        at = f" ({self.where})" if self.where else ""
+        place = self.where or self.stage
+        if isinstance(exc, InputError):
+            return f"input error: {self.field(exc.field)}: {exc.rule}{at}"
+        if isinstance(exc, JobFailure):
+            return f"{exc} ({place})" if place else str(exc)
+        if isinstance(exc, SoftTimeLimitExceeded) and self.time_limit is not None:
+            return f"{self.time_limit}{at}"
+        log.error("%s %s failed%s", self.what, self.lease.job_id, f" ({place})" if place else "",
+                  exc_info=(type(exc), exc, exc.__traceback__))
+        return internal_error(self.lease.job_id, place)
+
+
 def run_job(job_id: str, body: Body, *, task_id: str | None = None,
             settings: WorkerSettings | None = None) -> str:
     """Run one attempt of ``job_id``; return what happened (for the Celery result / logs)."""
-    from celery.exceptions import SoftTimeLimitExceeded
     from sqlalchemy import select
 
     from app.db import database
     from app.models import Job
-    from solvers.errors import InputError
 
     settings = settings or load_worker_settings()
     db = database(settings)
@@ -90,7 +161,7 @@ def run_job(job_id: str, body: Body, *, task_id: str | None = None,
     with db.engine.connect() as conn:
         job = conn.execute(select(Job.request, Job.time_limit_s).where(Job.id == job_id)).one()
     log.info("job %s attempt %d started on %s", job_id, lease.attempt, lease.worker)
-    try:
+    with Outcome(lease, time_limit=f"time limit of {job.time_limit_s} s exceeded") as outcome:
         with Heartbeat(lease, settings.heartbeat_interval_s) as hb:
             summary = body(JobContext(job_id, dict(job.request), lease, hb, settings))
             hb.check()
@@ -101,31 +172,7 @@ def run_job(job_id: str, body: Body, *, task_id: str | None = None,
         lease.succeed(summary)
         log.info("job %s succeeded", job_id)
         return "succeeded"
-    except SystemExit:  # the pool process is being stopped (billiard turns SIGTERM into SystemExit)
-        _give_back(lease, job_id)
-        raise
-    except JobCancelled:
-        log.info("job %s cancelled: attempt %d stopped", job_id, lease.attempt)
-        return "cancelled"
-    except LeaseLost as exc:
-        log.warning("%s", exc)
-        return "lost"
-    except InputError as exc:
-        reason = f"input error: {exc.field}: {exc.rule}"
-    except JobFailure as exc:
-        reason = str(exc)
-    except SoftTimeLimitExceeded:
-        reason = f"time limit of {job.time_limit_s} s exceeded"
-    except Exception:
-        log.exception("job %s failed", job_id)
-        reason = internal_error(job_id)
-    try:
-        lease.fail(reason)
-    except (JobCancelled, LeaseLost) as exc:
-        log.info("job %s failed (%s) but was taken over: %s", job_id, reason, exc)
-        return "lost"
-    log.info("job %s failed: %s", job_id, reason)
-    return "failed"
+    return outcome.status
 
 
 def _give_back(lease: Lease, job_id: str) -> None:

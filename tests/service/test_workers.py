@@ -210,6 +210,8 @@ def test_reap_once_sends_what_it_claimed(db, settings, monkeypatch):
     (None, "succeeded", None),
     ("input", "failed", "input error: canal.depth_m: must be greater than the draft"),
     ("crash", "failed", "internal"),  # workers.runner.internal_error: the exception's text stays in the log
+    ("stated", "failed", "no finite sinkage at offset 1"),  # JobFailure: its message as is
+    ("time", "failed", "time limit of 100 s exceeded"),  # the soft limit
     ("cancel", "cancelled", None),
 ])
 def test_runner_records_each_outcome(db, settings, raised, status, reason):
@@ -225,6 +227,14 @@ def test_runner_records_each_outcome(db, settings, raised, status, reason):
             raise InputError("canal.depth_m", "must be greater than the draft")
         if raised == "crash":
             return 1 / 0
+        if raised == "stated":
+            from workers.runner import JobFailure
+
+            raise JobFailure("no finite sinkage at offset 1")
+        if raised == "time":
+            from celery.exceptions import SoftTimeLimitExceeded
+
+            raise SoftTimeLimitExceeded()
         if raised == "cancel":
             with db.engine.begin() as conn:
                 conn.execute(update(Job).where(Job.id == job_id).values(status="cancelled"))
