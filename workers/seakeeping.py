@@ -6,12 +6,12 @@ Three tasks (names in ``workers/tasks.py``), all working on the SQL rows:
     claims the job (attempt N by worker W), loads and checks the campaign,
     computes each loading's hydrodynamic database once (cached in
     ``FAIRWAY_HOME/cache/hydrodb``, shared by the realisation tasks), then sends
-    a chord: one :func:`run_realisation` per realisation **not yet stored**,
+    a chord: one realisation task per realisation **not yet stored**,
     callback :func:`aggregate`. It returns :data:`workers.runner.DETACHED`:
     the job stays ``running``; the chord finishes it. With nothing left to run
     it aggregates at once.
 ``fairway.run_campaign_realisation`` (job, attempt, worker, cell, realisation)
-    runs under the coordinator's lease (every write fenced by job status
+    ``workers.realisation.run``, under the coordinator's lease (every write fenced by job status
     ``running``, attempt N and worker W): first a fenced heartbeat, so a
     cancelled job or one taken over by another attempt costs a message and no
     work; a realisation already stored is not run again. While it simulates
@@ -59,7 +59,7 @@ from typing import Any
 
 from app.db import upsert
 
-from .runner import DETACHED, JobContext, JobFailure, internal_error
+from .runner import DETACHED, JobContext, JobFailure, Outcome
 
 log = logging.getLogger(__name__)
 
@@ -226,12 +226,6 @@ def summarise(lease, campaign) -> dict[str, Any]:
     }
 
 
-def _api_reason(exc) -> str:
-    from app.vessels import api_field
-
-    return f"input error: {api_field(exc.field)}: {exc.rule}"
-
-
 # ------------------------------------------------------------------ coordinator (the job's own task)
 
 def run(ctx: JobContext):
@@ -272,81 +266,9 @@ def _warm_hydrodynamics(ctx: JobContext, campaign, missing) -> None:
         log.info("campaign %s: hydrodynamics of loading %d/%d ready", ctx.job_id, i + 1, len(kgs))
 
 
-# ------------------------------------------------------------------ realisation task
+# ------------------------------------------------------------------ between tasks
 
-def run_realisation(job_id: str, attempt: int, worker: str, cell_index: int, realisation_index: int,
-                    soft_limit_s: int | None = None) -> str:
-    """One realisation under attempt ``attempt`` of ``worker`` (module docstring); returns what happened."""
-    from celery.exceptions import SoftTimeLimitExceeded
-    from sqlalchemy.exc import SQLAlchemyError
-
-    from app.campaigns import cache_dir
-    from app.db import database
-    from solvers.errors import InputError
-    from solvers.seakeeping.campaign import RAMP_S, run_campaign_realisation
-
-    from .config import load_worker_settings
-    from .heartbeat import Heartbeat
-    from .jobstate import JobCancelled, Lease, LeaseLost
-    from .plot_data import HISTORY_REALISATION, time_history_name, time_history_payload
-    from .runner import _give_back
-
-    settings = load_worker_settings()
-    db = database(settings)
-    lease = Lease(db, job_id, int(attempt), worker)
-    where = f"cell {cell_index}, realisation {realisation_index}"
-    try:
-        lease.beat()
-    except JobCancelled:
-        return "cancelled"
-    except LeaseLost:
-        return "lost"
-    if (int(cell_index), int(realisation_index)) in stored_keys(db, job_id):
-        return _wait(lease, "stored already")
-    try:
-        campaign = job_campaign(db, settings, job_id)
-        sims = []
-        with Heartbeat(lease, settings.heartbeat_interval_s) as hb:
-            record = run_campaign_realisation(campaign, int(cell_index), int(realisation_index),
-                                              cache_dir=cache_dir(settings),
-                                              on_result=sims.append if int(realisation_index) == HISTORY_REALISATION else None)
-            hb.check()
-        plot_rows = None
-        if sims:  # realisation 0: the engine's own run, kept for the time-history figure
-            plot_rows = {time_history_name(cell_index): time_history_payload(sims[0], RAMP_S)}
-        save_realisation(lease, cell_index, realisation_index, campaign.seed_for(cell_index, realisation_index),
-                         record, plot_rows)
-        return _wait(lease, "stored")
-    except SystemExit:  # the pool process is being stopped: give the job back for the next worker
-        _give_back(lease, job_id)
-        raise
-    except JobCancelled:
-        log.info("campaign %s cancelled: %s not stored", job_id, where)
-        return "cancelled"
-    except LeaseLost as exc:
-        log.info("%s", exc)
-        return "lost"
-    except InputError as exc:
-        reason = f"{_api_reason(exc)} ({where})"
-    except SoftTimeLimitExceeded:
-        reason = f"time limit of {soft_limit_s} s per realisation exceeded ({where})"
-    except SQLAlchemyError:  # database hiccup: the aggregator sends missing realisations again
-        log.exception("campaign %s: %s not stored", job_id, where)
-        return _wait(lease, "not stored")
-    except JobFailure as exc:
-        reason = f"{exc} ({where})"
-    except Exception:
-        log.exception("campaign %s: %s failed", job_id, where)
-        reason = internal_error(job_id, where)
-    try:
-        lease.fail(reason)
-    except (JobCancelled, LeaseLost):
-        return "lost"
-    log.info("campaign %s failed: %s", job_id, reason)
-    return "failed"
-
-
-def _wait(lease, outcome: str) -> str:
+def wait(lease, outcome: str) -> str:
     """This task is done and the campaign goes on in queued tasks: mark it waiting (``Lease.wait``),
     so that a long queue ahead of them costs no attempt; return ``outcome``."""
     from sqlalchemy.exc import SQLAlchemyError
@@ -367,16 +289,16 @@ def _wait(lease, outcome: str) -> str:
 def aggregate(job_id: str, attempt: int, worker: str, round_: int) -> str:
     """Chord callback: finish the campaign, or send the missing realisations again (module docstring)."""
     from app.db import database
-    from solvers.errors import InputError
+    from app.vessels import api_field
 
     from .config import load_worker_settings
     from .heartbeat import Heartbeat
-    from .jobstate import JobCancelled, Lease, LeaseLost
+    from .jobstate import Lease
 
     settings = load_worker_settings()
     db = database(settings)
     lease = Lease(db, job_id, int(attempt), worker)
-    try:
+    with Outcome(lease, what="campaign", stage="aggregation", field=api_field, give_back=False) as outcome:
         lease.beat()
         campaign = job_campaign(db, settings, job_id)
         missing = missing_realisations(db, job_id, campaign)
@@ -386,25 +308,11 @@ def aggregate(job_id: str, attempt: int, worker: str, round_: int) -> str:
                            f"(first: cell {missing[0][0]}, realisation {missing[0][1]})")
                 return "failed"
             send_round(lease, campaign, settings, missing, round_ + 1)
-            return _wait(lease, "resent")
+            return wait(lease, "resent")
         with Heartbeat(lease, settings.heartbeat_interval_s) as hb:
             summary = summarise(lease, campaign)
             hb.check()
         lease.succeed(summary)
         log.info("campaign %s succeeded", job_id)
         return "succeeded"
-    except (JobCancelled, LeaseLost) as exc:
-        log.info("campaign %s not aggregated: %s", job_id, exc)
-        return "lost"
-    except InputError as exc:
-        reason = _api_reason(exc)
-    except JobFailure as exc:  # a stated reason (records of another engine version)
-        reason = f"{exc} (aggregation)"
-    except Exception:
-        log.exception("campaign %s: aggregation failed", job_id)
-        reason = internal_error(job_id, "aggregation")
-    try:
-        lease.fail(reason)
-    except (JobCancelled, LeaseLost):
-        return "lost"
-    return "failed"
+    return "lost" if outcome.status == "cancelled" else outcome.status  # not aggregated, whoever took it

@@ -35,9 +35,9 @@ def run_transit_plan(self, job_id: str) -> str:
 def run_campaign_realisation(job_id: str, attempt: int, worker: str, cell_index: int, realisation_index: int,
                              soft_limit_s: int) -> str:
     """One realisation of a campaign (a chord member: its result, a short string, is kept for the chord)."""
-    from . import seakeeping
+    from . import realisation
 
-    return seakeeping.run_realisation(job_id, attempt, worker, cell_index, realisation_index, soft_limit_s)
+    return realisation.run(job_id, attempt, worker, cell_index, realisation_index, soft_limit_s)
 
 
 @app.task(name="fairway.aggregate_campaign")

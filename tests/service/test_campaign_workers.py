@@ -11,7 +11,7 @@ from app.db import database, dispose_all
 from app.models import CampaignRealisation, Job, Organisation, utcnow
 from solvers.errors import InputError
 from tests.service.test_campaign_api import campaign
-from workers import seakeeping
+from workers import realisation, seakeeping
 from workers.jobstate import claim
 from solvers.seakeeping.version import engine_version
 
@@ -79,7 +79,7 @@ def job(db, job_id) -> Job:
 
 
 def task(lease, c, r):
-    return seakeeping.run_realisation(lease.job_id, lease.attempt, lease.worker, c, r, 212)
+    return realisation.run(lease.job_id, lease.attempt, lease.worker, c, r, 212)
 
 
 def test_realisation_rows_are_idempotent_and_count_the_progress(db, runs):
@@ -110,7 +110,7 @@ def test_cancelled_or_taken_over_campaigns_run_nothing(db, runs):
     assert job(db, job_id).status == "cancelled"
     # an old attempt's leftover message after a reaper gave the job to attempt 2
     job2, lease2 = running_campaign(db, attempts=1, worker="w2")
-    assert seakeeping.run_realisation(job2, lease2.attempt - 1, lease2.worker, 0, 0, 212) == "lost"
+    assert realisation.run(job2, lease2.attempt - 1, lease2.worker, 0, 0, 212) == "lost"
 
 
 def test_a_failing_realisation_fails_the_campaign_naming_the_cell(db, monkeypatch):
@@ -126,6 +126,71 @@ def test_a_failing_realisation_fails_the_campaign_naming_the_cell(db, monkeypatc
     assert j.status == "failed"
     assert j.error == "input error: sea_states.0.hs_m: too steep (cell 0, realisation 1)"
     assert task(lease, 1, 1) == "lost"  # the rest skip
+
+
+def _raise(raised: str):
+    from celery.exceptions import SoftTimeLimitExceeded
+
+    from workers.runner import JobFailure
+
+    if raised == "input":
+        raise InputError("sea_states[0].hs_m", "too steep")
+    if raised == "stated":
+        raise JobFailure("no finite roll")
+    if raised == "time":
+        raise SoftTimeLimitExceeded()
+    raise ZeroDivisionError("solver internals")
+
+
+@pytest.mark.parametrize("raised, reason", [
+    ("input", "input error: sea_states.0.hs_m: too steep (cell 0, realisation 1)"),
+    ("stated", "no finite roll (cell 0, realisation 1)"),
+    ("time", "time limit of 212 s per realisation exceeded (cell 0, realisation 1)"),
+    ("crash", "internal error (cell 0, realisation 1)"),
+])
+def test_each_failure_of_a_realisation_has_its_reason(db, monkeypatch, raised, reason):
+    import solvers.seakeeping.campaign as lib
+
+    monkeypatch.setattr(lib, "run_campaign_realisation", lambda *a, **k: _raise(raised))
+    job_id, lease = running_campaign(db)
+    assert task(lease, 0, 1) == "failed"
+    j = job(db, job_id)
+    assert j.status == "failed"
+    assert j.error.startswith(reason) and (raised != "crash" or job_id in j.error) and "internals" not in j.error
+    assert rows(db, job_id) == []
+
+
+@pytest.mark.parametrize("raised, reason", [
+    ("input", "input error: sea_states.0.hs_m: too steep"),  # the aggregation is not named here
+    ("stated", "no finite roll (aggregation)"),
+    ("time", "internal error (aggregation)"),  # the aggregation has no soft limit of its own
+    ("crash", "internal error (aggregation)"),
+])
+def test_each_failure_of_the_aggregation_has_its_reason(db, runs, monkeypatch, raised, reason):
+    job_id, lease = running_campaign(db)
+    for c, r in ((0, 0), (0, 1), (1, 0), (1, 1)):
+        assert task(lease, c, r) == "stored"
+    monkeypatch.setattr(seakeeping, "summarise", lambda lease, c: _raise(raised))
+    assert seakeeping.aggregate(job_id, lease.attempt, lease.worker, 1) == "failed"
+    j = job(db, job_id)
+    assert j.status == "failed" and j.result is None
+    assert j.error == reason if raised in ("input", "stated") else j.error.startswith(reason) and job_id in j.error
+
+
+def test_a_campaign_cancelled_during_its_aggregation_is_left_cancelled(db, runs, monkeypatch):
+    job_id, lease = running_campaign(db)
+    for c, r in ((0, 0), (0, 1), (1, 0), (1, 1)):
+        assert task(lease, c, r) == "stored"
+
+    def cancelled_meanwhile(lease, c):
+        with db.engine.begin() as conn:
+            conn.execute(update(Job).where(Job.id == job_id).values(status="cancelled"))
+        return {"n_realisations": 4}
+
+    monkeypatch.setattr(seakeeping, "summarise", cancelled_meanwhile)
+    assert seakeeping.aggregate(job_id, lease.attempt, lease.worker, 1) == "lost"
+    j = job(db, job_id)
+    assert (j.status, j.error, j.result) == ("cancelled", None, None)
 
 
 def test_aggregator_resends_missing_realisations_then_gives_up(db, runs, monkeypatch):
