@@ -11,7 +11,7 @@ Three tasks (names in ``workers/tasks.py``), all working on the SQL rows:
     the job stays ``running``; the chord finishes it. With nothing left to run
     it aggregates at once.
 ``fairway.run_campaign_realisation`` (job, attempt, worker, cell, realisation)
-    ``workers.realisation.run``, under the coordinator's lease (every write fenced by job status
+    (``workers.realisation.run``) runs under the coordinator's lease (every write fenced by job status
     ``running``, attempt N and worker W): first a fenced heartbeat, so a
     cancelled job or one taken over by another attempt costs a message and no
     work; a realisation already stored is not run again. While it simulates
@@ -29,10 +29,11 @@ Three tasks (names in ``workers/tasks.py``), all working on the SQL rows:
 Failures: bad input found by the engine, an exception in a realisation or
 its soft time limit fail the whole job with the reason and the cell
 (``input error: <field>: <rule>``, ``time limit of N s per realisation
-exceeded (cell c, realisation r)``); the remaining tasks then find the lease
-lost and skip. Cancel: the API's status change stops every queued
-realisation at its first fenced write; a running one finishes its
-simulation but cannot store it; stored realisations are kept.
+exceeded (cell c, realisation r)``; ``workers.runner.Outcome``, as for any
+job); the remaining tasks then find the lease lost and skip. Cancel: the
+API's status change stops every queued realisation at its first fenced
+write; a running one finishes its simulation but cannot store it; stored
+realisations are kept.
 
 What a *stale* campaign means: ``heartbeat_at`` is refreshed by whichever
 realisation task of the current attempt runs; when the coordinator and each
