@@ -37,7 +37,7 @@ from datetime import timedelta
 from sqlalchemy import and_, func, or_, select, update
 from sqlalchemy.engine import Connection
 
-from app.core.db import Database
+from app.core.db import Database, upsert
 from app.core.kinds import JobStatus
 from app.core.models import Job, SquatOffsetResult, utcnow
 
@@ -143,7 +143,7 @@ class Lease:
         }
         with self.db.engine.begin() as conn:
             self._fenced_update(conn, heartbeat_at=utcnow())
-            upsert(conn, values)
+            upsert(conn, offset_results, values, ["job_id", "offset_index"])
 
     def succeed(self, summary: dict | None = None) -> None:
         now = utcnow()
@@ -161,13 +161,6 @@ class Lease:
     def fail(self, reason: str) -> None:
         now = utcnow()
         self._write(status=JobStatus.FAILED, error=_reason(reason), finished_at=now, heartbeat_at=now)
-
-
-def upsert(conn: Connection, values: dict) -> None:
-    """INSERT ... ON CONFLICT (job_id, offset_index) DO UPDATE, on SQLite and PostgreSQL."""
-    from app.core.db import upsert as upsert_row
-
-    upsert_row(conn, offset_results, values, ["job_id", "offset_index"])
 
 
 @dataclass(frozen=True)
