@@ -143,6 +143,26 @@
     };
   }
 
+  // One job list's rows: its cells (after the time), its progress unit, the page it opens.
+  function renderJobRows(tbody, items, { cells, unit, label, hash }) {
+    const refocus = focusedRow(tbody);
+    tbody.replaceChildren();
+    for (const job of items) {
+      const req = job.request || {};
+      const open = el("button", { type: "button", className: "secondary small", textContent: "Open" });
+      open.setAttribute("aria-label", `Open ${label(req)} created ${fmtTime(job.created_at)}`);
+      open.addEventListener("click", () => { location.hash = hash + job.id; });
+      const tr = el("tr", {},
+        el("td", { textContent: fmtTime(job.created_at) }),
+        ...cells(req).map((text) => el("td", { textContent: text })),
+        statusCell(job), progressCell(job, unit), el("td", {}, open));
+      tr.dataset.id = job.id;
+      tr.dataset.status = job.status;
+      tbody.append(tr);
+    }
+    refocus();
+  }
+
   async function refreshList() {
     let resp, health;
     try {
@@ -152,24 +172,10 @@
     if (!resp.ok) { banner("Listing studies failed: " + (await problemOf(resp)).detail); return; }
     const page = await resp.json();
     const now = serverNow(resp);
-    const tbody = $("#studies tbody");
-    const refocus = focusedRow(tbody);
-    tbody.replaceChildren();
-    for (const job of page.items) {
-      const req = job.request || {};
-      const open = el("button", { type: "button", className: "secondary small", textContent: "Open" });
-      open.setAttribute("aria-label", `Open study of ${req.vessel} created ${fmtTime(job.created_at)}`);
-      open.addEventListener("click", () => { location.hash = "#study/" + job.id; });
-      const tr = el("tr", {},
-        el("td", { textContent: fmtTime(job.created_at) }),
-        el("td", { textContent: req.vessel || "" }),
-        el("td", { textContent: (req.offsets_m || []).join(", ") + " m" }),
-        statusCell(job), progressCell(job), el("td", {}, open));
-      tr.dataset.id = job.id;
-      tr.dataset.status = job.status;
-      tbody.append(tr);
-    }
-    refocus();
+    renderJobRows($("#studies tbody"), page.items, {
+      cells: (req) => [req.vessel || "", (req.offsets_m || []).join(", ") + " m"],
+      unit: "offsets", label: (req) => `study of ${req.vessel}`, hash: "#study/",
+    });
     $("#studies-empty").hidden = page.items.length > 0;
     $("#studies-updated").textContent = "Updated " + new Date(now).toISOString().slice(11, 19) + " UTC";
 
@@ -231,25 +237,10 @@
       if (!r.ok) { campaignItems = []; $("#campaigns-box").hidden = true; return; }
       const page = await r.json();
       campaignItems = page.items;
-      const tbody = $("#campaigns tbody");
-      const refocus = focusedRow(tbody);
-      tbody.replaceChildren();
-      for (const job of page.items) {
-        const req = job.request || {};
-        const open = el("button", { type: "button", className: "secondary small", textContent: "Open" });
-        open.setAttribute("aria-label", `Open campaign ${req.name || ""} of ${req.vessel} created ${fmtTime(job.created_at)}`);
-        open.addEventListener("click", () => { location.hash = "#campaign/" + job.id; });
-        const tr = el("tr", {},
-          el("td", { textContent: fmtTime(job.created_at) }),
-          el("td", { textContent: req.name || "" }),
-          el("td", { textContent: req.vessel || "" }),
-          el("td", { textContent: String(nCells(req)) }),
-          statusCell(job), progressCell(job, "realisations"), el("td", {}, open));
-        tr.dataset.id = job.id;
-        tr.dataset.status = job.status;
-        tbody.append(tr);
-      }
-      refocus();
+      renderJobRows($("#campaigns tbody"), page.items, {
+        cells: (req) => [req.name || "", req.vessel || "", String(nCells(req))],
+        unit: "realisations", label: (req) => `campaign ${req.name || ""} of ${req.vessel}`, hash: "#campaign/",
+      });
       $("#campaigns-empty").hidden = page.items.length > 0;
       $("#campaigns-box").hidden = false;
     } catch (e) { campaignItems = []; $("#campaigns-box").hidden = true; }
@@ -261,26 +252,11 @@
       if (!r.ok) { transitItems = []; $("#transits-box").hidden = true; return; }
       const page = await r.json();
       transitItems = page.items;
-      const tbody = $("#transits tbody");
-      const refocus = focusedRow(tbody);
-      tbody.replaceChildren();
-      for (const job of page.items) {
-        const req = job.request || {};
-        const open = el("button", { type: "button", className: "secondary small", textContent: "Open" });
-        open.setAttribute("aria-label", `Open transit plan ${req.name || ""} of ${req.vessel} created ${fmtTime(job.created_at)}`);
-        open.addEventListener("click", () => { location.hash = "#transit/" + job.id; });
-        const tr = el("tr", {},
-          el("td", { textContent: fmtTime(job.created_at) }),
-          el("td", { textContent: req.name || "" }),
-          el("td", { textContent: req.vessel || "" }),
-          el("td", { textContent: String((req.route || []).length) }),
-          el("td", { textContent: fmtTime((req.departures || {}).start_utc) }),
-          statusCell(job), progressCell(job, "legs"), el("td", {}, open));
-        tr.dataset.id = job.id;
-        tr.dataset.status = job.status;
-        tbody.append(tr);
-      }
-      refocus();
+      renderJobRows($("#transits tbody"), page.items, {
+        cells: (req) => [req.name || "", req.vessel || "", String((req.route || []).length),
+          fmtTime((req.departures || {}).start_utc)],
+        unit: "legs", label: (req) => `transit plan ${req.name || ""} of ${req.vessel}`, hash: "#transit/",
+      });
       $("#transits-empty").hidden = page.items.length > 0;
       $("#transits-box").hidden = false;
     } catch (e) { transitItems = []; $("#transits-box").hidden = true; }
