@@ -52,7 +52,7 @@ from ..errors import InputError, LimitError
 from ..hull.mesh import Mesh
 from .green import (RHO_MODAL, GreenKind, column_table, green_params, near_image_maps, own_family_far_s,
                     own_family_log_s, own_family_table_s, remainder_w, wall_family_far_s)
-from .far_walls import aca as _aca, far_wall_blocks, periodic_wall_low_rank
+from .far_walls import aca_s_and_d, far_wall_blocks, periodic_wall_low_rank
 from .kernels import MID_RATIO, gauss_nodes, gauss_sd_nodes, panel_arrays, panel_centers, panel_sd_q
 from .mirror import LAPACK_LOCK, DenseOwnBlock, MirrorSymmetricOwnBlock
 
@@ -896,14 +896,11 @@ class DoubleBodySolver:
         assemble fully)."""
         n = self.n_panels
         all_idx = np.arange(n)
-        out = []
-        for which in (0, 1):
-            lr = _aca(lambda i: self._block(np.array([i]), all_idx, offset_m, which)[0],
-                      lambda j: self._block(all_idx, np.array([j]), offset_m, which)[:, 0],
-                      n, LOW_RANK_TOL, max(8, n // LOW_RANK_FRACTION))
-            if lr is None:
-                return None
-            out.append(lr)
+        out = aca_s_and_d(lambda which, i: self._block(np.array([i]), all_idx, offset_m, which)[0],
+                          lambda which, j: self._block(all_idx, np.array([j]), offset_m, which)[:, 0],
+                          n, LOW_RANK_TOL, max(8, n // LOW_RANK_FRACTION))
+        if out is None:
+            return None
         with self._timing_lock:
             self.timings_s["wall_rank"] = max(self.timings_s.get("wall_rank", 0), max(o.rank for o in out))
         return tuple(out)

@@ -28,6 +28,7 @@ canal (direct column only) plus this periodic part in low rank
 from __future__ import annotations
 
 import math
+from functools import partial
 
 import numpy as np
 from numba import njit, prange
@@ -106,28 +107,35 @@ def aca(row, col, n: int, tol: float, max_rank: int):
     return None
 
 
-def _aca_s_and_d(block, C, N, A, tol: float, max_rank: int):
-    """(S, D) as :class:`LowRank` by :func:`aca`, rows and columns from
-    ``block(field_points, centroids, normals, areas, which, out)`` (which 0:
-    S, 1: D); None if either needs more than ``max_rank``."""
-    n = len(C)
+def aca_s_and_d(row, col, n: int, tol: float, max_rank: int):
+    """(S, D) as :class:`LowRank` by :func:`aca`, ``row(which, i)`` and
+    ``col(which, j)`` giving row i and column j of S (which 0) or D (which 1);
+    None if either needs more than ``max_rank``."""
     out = []
     for which in (0, 1):
-        def row(i, which=which):
-            r = np.empty((1, n))
-            block(C[i:i + 1], C, N, A, which, r)
-            return r[0]
-
-        def col(j, which=which):
-            c = np.empty((n, 1))
-            block(C, C[j:j + 1], N[j:j + 1], A[j:j + 1], which, c)
-            return c[:, 0]
-
-        low = aca(row, col, n, tol, max_rank)
+        low = aca(partial(row, which), partial(col, which), n, tol, max_rank)
         if low is None:
             return None
         out.append(low)
     return out
+
+
+def _block_s_and_d(block, C, N, A, tol: float, max_rank: int):
+    """:func:`aca_s_and_d` of the hull's own panels, rows and columns from
+    ``block(field_points, centroids, normals, areas, which, out)``."""
+    n = len(C)
+
+    def row(which, i):
+        r = np.empty((1, n))
+        block(C[i:i + 1], C, N, A, which, r)
+        return r[0]
+
+    def col(which, j):
+        c = np.empty((n, 1))
+        block(C, C[j:j + 1], N[j:j + 1], A[j:j + 1], which, c)
+        return c[:, 0]
+
+    return aca_s_and_d(row, col, n, tol, max_rank)
 
 
 @njit(cache=True, nogil=True)
@@ -229,8 +237,8 @@ def far_wall_blocks(C: np.ndarray, N: np.ndarray, A: np.ndarray, h: float, W: fl
     C = np.ascontiguousarray(C, dtype=float)
     N = np.ascontiguousarray(N, dtype=float)
     A = np.ascontiguousarray(A, dtype=float)
-    out = _aca_s_and_d(lambda fx, c, nn, a, which, o: _log_block(fx, c, nn, a, h, W, y0, which, o), C, N, A,
-                       tol, max_rank)
+    out = _block_s_and_d(lambda fx, c, nn, a, which, o: _log_block(fx, c, nn, a, h, W, y0, which, o), C, N, A,
+                         tol, max_rank)
     if out is None:
         return None
     indptr, cols = _near_pairs(C, h, W, float(y0))
@@ -289,8 +297,8 @@ def periodic_wall_low_rank(C: np.ndarray, N: np.ndarray, A: np.ndarray, h: float
     n = len(C)
     if 2.0 * W - float(np.ptp(C[:, 1])) < RHO_MODAL * h:
         return None
-    out = _aca_s_and_d(lambda fx, c, nn, a, which, o: _periodic_block(fx, c, nn, a, h, W, which, o), C, N, A,
-                       tol, max_rank)
+    out = _block_s_and_d(lambda fx, c, nn, a, which, o: _periodic_block(fx, c, nn, a, h, W, which, o), C, N, A,
+                         tol, max_rank)
     if out is None:
         return None
     # the constant -2 ln(k) / h of every S entry, exactly, as one more rank
