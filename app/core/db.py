@@ -14,11 +14,12 @@ Workers use::
 from __future__ import annotations
 
 import threading
-from collections.abc import Iterator
+from collections.abc import Iterator, Set
 from contextlib import contextmanager
 from dataclasses import dataclass
+from typing import Any
 
-from sqlalchemy import create_engine, event
+from sqlalchemy import Connection, Table, create_engine, event
 from sqlalchemy.engine import Engine, make_url
 from sqlalchemy.orm import Session, sessionmaker
 
@@ -26,14 +27,17 @@ from .settings import Settings, load_settings
 
 SQLITE_BUSY_TIMEOUT_MS = 30_000
 
+#: the field ``Database.sessionmaker`` hides the class inside the dataclass body
+SessionFactory = sessionmaker[Session]
+
 
 @dataclass(frozen=True)
 class Database:
     url: str
     engine: Engine
-    sessionmaker: sessionmaker[Session]
+    sessionmaker: SessionFactory
     #: sessions on autocommit connections (same pool): for reads only, see :meth:`read_session`
-    read_sessionmaker: sessionmaker[Session] | None = None
+    read_sessionmaker: SessionFactory | None = None
 
     def session(self) -> Session:
         return self.sessionmaker()
@@ -98,17 +102,20 @@ def dispose_all() -> None:
         _databases.clear()
 
 
-def upsert(conn, table, values: dict, keys: list[str], keep: set[str] = frozenset()) -> None:
+def upsert(conn: Connection, table: Table, values: dict[str, Any], keys: list[str],
+           keep: Set[str] = frozenset()) -> None:
     """INSERT ... ON CONFLICT (keys) DO UPDATE on SQLite and PostgreSQL; columns in ``keep``
     keep their stored value on conflict."""
+    from sqlalchemy.dialects import postgresql, sqlite
+
     name = conn.dialect.name
+    stmt: postgresql.Insert | sqlite.Insert
     if name == "postgresql":
-        from sqlalchemy.dialects.postgresql import insert
+        stmt = postgresql.insert(table).values(**values)
     elif name == "sqlite":
-        from sqlalchemy.dialects.sqlite import insert
+        stmt = sqlite.insert(table).values(**values)
     else:  # pragma: no cover - other databases are not supported
         raise RuntimeError(f"no upsert for database {name!r}")
-    stmt = insert(table).values(**values)
     stmt = stmt.on_conflict_do_update(
         index_elements=[table.c[k] for k in keys],
         set_={k: stmt.excluded[k] for k in values if k not in keys and k not in keep})

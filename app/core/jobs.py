@@ -39,9 +39,9 @@ from __future__ import annotations
 
 import logging
 from datetime import datetime
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
-from sqlalchemy import select, update
+from sqlalchemy import CursorResult, select, update
 from sqlalchemy.orm import Session
 
 from solvers.errors import InputError
@@ -207,12 +207,13 @@ def cancel_job(session: Session, org_id: str, job_id: str) -> Job:
     """
     job = get_job(session, org_id, job_id)
     now = utcnow()
-    res = session.execute(
+    # An UPDATE runs on a cursor (rowcount); Session.execute is annotated with the base Result.
+    res = cast(CursorResult[Any], session.execute(
         update(Job)
         .where(Job.id == job.id, Job.status.in_(ACTIVE_STATUSES))
         .values(status=JobStatus.CANCELLED, finished_at=now)
         .execution_options(synchronize_session=False)
-    )
+    ))
     session.commit()
     session.refresh(job)
     if res.rowcount == 0 and job.status in TERMINAL_STATUSES and job.status != JobStatus.CANCELLED:
