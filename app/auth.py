@@ -157,7 +157,8 @@ def authenticate_with(session: Session, key: str | None, entity, onclause, *opti
             .outerjoin(entity, onclause).where(ApiKey.prefix == key[:PREFIX_CHARS]).options(*options))
     result = session.execute(stmt)
     row = (result.unique() if options else result).first()
-    if not _matches(key, None if row is None else row.key_hash, None if row is None else row.revoked_at):
+    matched = _matches(key, None if row is None else row.key_hash, None if row is None else row.revoked_at)
+    if not matched or row is None:  # matched is False when row is None (after the same hashing work)
         raise _unauthorized("the API key is unknown or revoked")
     return Principal(org_id=row.org_id, key_id=row.id), row[4]
 

@@ -16,6 +16,7 @@ request validation, unknown routes and unexpected errors into problem bodies.
 from __future__ import annotations
 
 import logging
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from fastapi import FastAPI, Request
@@ -128,7 +129,7 @@ def problem_response(request: Request, problem: Problem) -> JSONResponse:
 _SOURCES = ("body", "query", "path", "header", "cookie")
 
 
-def field_errors(errors: list[dict], prefix: str = "") -> list[dict[str, str]]:
+def field_errors(errors: Sequence[Mapping[str, Any]], prefix: str = "") -> list[dict[str, str]]:
     """``{field, rule}`` from pydantic error dicts: dotted field (under ``prefix``), plain rule."""
     out = []
     for err in errors:

@@ -12,9 +12,10 @@ most 11 km, GM at most :data:`MAX_GM_M`, speeds at most 50 m/s
 """
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Literal
 
 from pydantic import AliasChoices, ConfigDict, Field, ValidationInfo, field_validator, model_validator
+from pydantic.config import JsonValue
 
 from solvers.squat.canal import MAX_CANAL_DEPTH_M, MAX_CANAL_WIDTH_M, MAX_SECTION_POINTS
 from solvers.squat.speeds import MAX_FREE_SURFACE_SPEEDS, MAX_SPEED_M_S, MAX_SPEEDS
@@ -32,8 +33,18 @@ MAX_OFFSETS_HARD = 1000
 #: Largest metacentric height, m: ten times the largest of ships in service (stiff bulk carriers, ~10 m).
 MAX_GM_M = 100.0
 
-SectionY = finite_within(-MAX_CANAL_WIDTH_M, MAX_CANAL_WIDTH_M)
-SectionZ = finite_within(-MAX_CANAL_DEPTH_M, MAX_CANAL_DEPTH_M)
+if TYPE_CHECKING:  # mypy cannot call the factories: the value types (pydantic gets the constrained forms)
+    SectionY = float
+    SectionZ = float
+    TrackOffset = float
+    CanalWidth = float | str
+    CanalDepth = float | str
+else:
+    SectionY = finite_within(-MAX_CANAL_WIDTH_M, MAX_CANAL_WIDTH_M)
+    SectionZ = finite_within(-MAX_CANAL_DEPTH_M, MAX_CANAL_DEPTH_M)
+    TrackOffset = finite_within(-MAX_CANAL_WIDTH_M, MAX_CANAL_WIDTH_M)
+    CanalWidth = positive_or_inf_at_most(MAX_CANAL_WIDTH_M)
+    CanalDepth = positive_or_inf_at_most(MAX_CANAL_DEPTH_M)
 #: A ship speed, m/s: a number (not a string or a boolean) in (0, MAX_SPEED_M_S].
 Speed = Annotated[float, Field(strict=True, gt=0, le=MAX_SPEED_M_S, allow_inf_nan=False)]
 #: The old request name of ``required_ukc_m``, still accepted.
@@ -41,9 +52,9 @@ DEPRECATED_UKC_NAME = "required_keel_clearance_m"
 
 
 class Canal(StrictModel):
-    width_m: positive_or_inf_at_most(MAX_CANAL_WIDTH_M) | None = Field(
+    width_m: CanalWidth | None = Field(
         default=None, description='Width at the waterline, m, or "inf"')
-    depth_m: positive_or_inf_at_most(MAX_CANAL_DEPTH_M) | None = Field(
+    depth_m: CanalDepth | None = Field(
         default=None, description='Water depth, m, or "inf"')
     points_y_z_m: (
         Annotated[list[tuple[SectionY, SectionZ]], Field(min_length=3, max_length=MAX_SECTION_POINTS)] | None
@@ -66,7 +77,7 @@ class Canal(StrictModel):
 
 
 #: The OpenAPI examples of a squat-study body (schemathesis' examples phase sends them).
-SQUAT_STUDY_EXAMPLES = [
+SQUAT_STUDY_EXAMPLES: list[JsonValue] = [
     {"vessel": "mega-jumbo", "canal": {"width_m": 600, "depth_m": 19.65}, "offsets_m": [0, 50, 100],
      "gm_m": 5.0, "required_ukc_m": 1.0, "mesh": "coarse", "speeds_m_s": [2.0, 4.0, 6.0]},
     {"vessel": "mega-jumbo", "canal": {"points_y_z_m": [[-160, 0], [-110, -19.65], [110, -19.65], [160, 0]]},
@@ -97,7 +108,7 @@ class SquatStudyRequest(StrictModel):
 
     vessel: str = Field(min_length=1, max_length=200, description="Catalogue name (e.g. mega-jumbo) or vessel id")
     canal: Canal
-    offsets_m: list[finite_within(-MAX_CANAL_WIDTH_M, MAX_CANAL_WIDTH_M)] = Field(
+    offsets_m: list[TrackOffset] = Field(
         min_length=1,
         max_length=MAX_OFFSETS_HARD,
         description="Track offsets from the canal centre line, m, y to port (limit: FAIRWAY_MAX_OFFSETS)",
