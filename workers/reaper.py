@@ -25,8 +25,12 @@ from __future__ import annotations
 import logging
 import threading
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from .config import WorkerSettings, load_worker_settings
+
+if TYPE_CHECKING:
+    from sqlalchemy.engine import Engine
 
 log = logging.getLogger(__name__)
 
@@ -39,7 +43,7 @@ class ReapReport:
     pruned: int = 0
 
 
-_broker_engines: dict[str, object] = {}
+_broker_engines: dict[str, Engine] = {}
 
 
 def prune_embedded_broker(settings: WorkerSettings) -> int:

@@ -32,7 +32,7 @@ def resolve_vessel(ctx: JobContext):
     from app.core.vessels import load_job_vessel
 
     with database(ctx.settings).session() as session:
-        job = session.get(Job, ctx.job_id)
+        job = session.get_one(Job, ctx.job_id)
         return load_job_vessel(session, job, ctx.settings)
 
 

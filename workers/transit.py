@@ -29,7 +29,7 @@ def solver_source(ctx: JobContext) -> dict[str, Any]:
     from app.core.transits import transit_source
 
     with database(ctx.settings).session() as session:
-        job = session.get(Job, ctx.job_id)
+        job = session.get_one(Job, ctx.job_id)
         return transit_source(session, job.org_id, dict(job.request), ctx.settings)
 
 
