@@ -9,7 +9,7 @@ import math
 import time
 
 from ..errors import InputError, require_finite, require_positive_finite
-from .simulation import DEFAULT_DT_S
+from .simulation import DEFAULT_DT_S, SimulationResult
 
 # Significant steepness Hs / (1.56 Tz^2) = Hs / lambda_z beyond which an
 # irregular sea breaks: DNV-RP-C205 (2010) 3.5.5.4 limits the peak steepness
@@ -43,7 +43,7 @@ def model_deck_capacity_m3(model) -> float | None:
 
 def run_realisation(model, *, hs_m: float, tz_s: float, heading_rad: float, duration_s: float, seed,
                     dt_s: float = DEFAULT_DT_S, ramp_s: float = 20.0, output_every: int = 1,
-                    progress=None, n_components: int | None = None) -> tuple[object, dict]:
+                    progress=None, n_components: int | None = None) -> tuple[SimulationResult, dict]:
     """Simulate one realisation of the ITTC two-parameter sea (Hs, Tz) on
     ``model`` and return (SimulationResult, statistics dict with
     ``realtime_factor``, ``n_wave_components``). ``progress(t_s, duration_s)``:
