@@ -26,11 +26,16 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from solvers.seakeeping.campaign import Campaign
 
 MAX_WORKERS = 64
 
-_WORKER_CAMPAIGN = None
-_WORKER_CACHE_DIR = None
+# one pool process's campaign, set by _init_worker (the pool's initializer)
+_WORKER_CAMPAIGN: Campaign | None = None
+_WORKER_CACHE_DIR: str | None = None
 
 
 def register(sub) -> None:
@@ -86,6 +91,7 @@ def _init_worker(definition: dict, cache_dir: str) -> None:
 def _work(cell_index: int, realisation_index: int) -> dict:
     from solvers.seakeeping.campaign import run_campaign_realisation
 
+    assert _WORKER_CAMPAIGN is not None, "_init_worker runs first"
     return run_campaign_realisation(_WORKER_CAMPAIGN, cell_index, realisation_index, cache_dir=_WORKER_CACHE_DIR)
 
 
@@ -121,13 +127,14 @@ def _execute(c, tasks: list, workers: int, cache_dir: str, on_record) -> None:
             on_record(_work(*t))
         return
     import multiprocessing
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+    from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
                                initializer=_init_worker, initargs=(c.to_dict(), cache_dir))
     try:
         # in cell order, a bounded number in flight, so cells complete early and memory stays small
-        pending, queue = set(), list(reversed(tasks))
+        pending: set[Future[dict]] = set()
+        queue = list(reversed(tasks))
         while queue or pending:
             while queue and len(pending) < 2 * workers:
                 pending.add(pool.submit(_work, *queue.pop()))
@@ -149,7 +156,8 @@ def _previous_records(c, path: Path, engine: str, stream=None) -> list[dict]:
     other engines, which are left to be recomputed."""
     if not path.is_file():
         return []
-    keep, seen, other = [], set(), {}
+    keep, seen = [], set()
+    other: dict[str, int] = {}
     for line in path.read_text().splitlines():
         try:
             rec = json.loads(line)

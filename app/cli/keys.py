@@ -59,6 +59,7 @@ def _revoke(args: argparse.Namespace) -> int:
         row = revoke_key(session, args.key)
         if row is None:
             raise CLIError(f"no key with id or prefix {args.key!r}")
+        assert row.revoked_at is not None  # revoke_key returns the key revoked (now or before)
         print(f"revoked key {row.id} (prefix {row.prefix}) at {row.revoked_at.isoformat()}")
     return 0
 

@@ -94,7 +94,7 @@ class ProgressBar:
         self.stream = stream or sys.stderr
         self.width = width
         self.tty = getattr(self.stream, "isatty", lambda: False)()
-        self.last = None
+        self.last: str | None = None
 
     def show(self, jobs: list[dict]) -> None:
         total = len(jobs)
@@ -108,8 +108,8 @@ class ProgressBar:
         squat = JobKind.SQUAT_STUDY
         unit = "offsets" if all(j.get("kind", squat) == squat for j in jobs) else "units"
         line = (f"[{'#' * fill}{'.' * (self.width - fill)}] {finished}/{total} jobs finished, "
-                f"{units_done}/{units_total} {unit}; {counts['running']} running, {counts['failed']} failed, "
-                f"{counts['cancelled']} cancelled")
+                f"{units_done}/{units_total} {unit}; {counts[JobStatus.RUNNING]} running, "
+                f"{counts[JobStatus.FAILED]} failed, {counts[JobStatus.CANCELLED]} cancelled")
         if line == self.last:
             return
         self.last = line
@@ -135,7 +135,7 @@ def submit(client, items: list[dict], *, batch_size: int, file_digest: str) -> l
     """Post ``items`` in batches; return the created jobs in file order (``index``, ``id``, ``kind``, ``batch_id``)."""
     from . import CLIError
 
-    jobs = []
+    jobs: list[dict] = []
     for start in range(0, len(items), batch_size):
         chunk = items[start:start + batch_size]
         key = f"fairway-submit-{file_digest[:32]}-{start}-{len(chunk)}"
