@@ -9,16 +9,30 @@ from __future__ import annotations
 import io
 import math
 from dataclasses import dataclass, field
+from typing import TypedDict
 
+import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.layout_engine import ConstrainedLayoutEngine
 
 FORMATS = ("svg", "png")
 MEDIA_TYPES = {"svg": "image/svg+xml", "png": "image/png"}
 KNOT_M_S = 1852.0 / 3600.0
 
+
+class LineStyle(TypedDict, total=False):
+    """Matplotlib artist properties of a series' style."""
+
+    linestyle: str
+    marker: str | None
+    markersize: float
+    color: str
+
+
 #: line styles a series may ask for
-STYLES = {
+STYLES: dict[str, LineStyle] = {
     "solid": {"linestyle": "-", "marker": None},
     "dashed": {"linestyle": "--", "marker": None},
     "dotted": {"linestyle": ":", "marker": None},
@@ -35,14 +49,14 @@ class PlotUnavailable(ValueError):
 
 @dataclass(frozen=True)
 class Series:
-    """One curve: ``x`` and ``y`` in the panel's units; ``label`` is the legend
+    """One curve: ``x`` and ``y`` in the panel's units (a None in ``y``: no value, a gap); ``label`` is the legend
     entry (it names the source); ``source`` the method or reference alone;
     ``style`` a key of :data:`STYLES`; ``color`` an optional matplotlib colour
     (curves of the same offset share it across panels)."""
 
     label: str
     x: tuple[float, ...]
-    y: tuple[float, ...]
+    y: tuple[float | None, ...]
     source: str
     style: str = "solid"
     color: str | None = None
@@ -229,7 +243,7 @@ class PlotData:
 
 
 def _extras(p: Panel) -> dict:
-    out = {}
+    out: dict[str, object] = {}
     if p.patches:
         out["patches"] = {"value_axis": p.patches.value_axis, "source": p.patches.source,
                           "polygons": [list(map(list, poly)) for poly in p.patches.polygons],
@@ -271,16 +285,16 @@ def draw(data: PlotData, *, width_in: float | None = None, height_in: float = 4.
     fig = Figure(figsize=(width_in, height_in + 0.22 * n_notes), layout="constrained")
     FigureCanvasAgg(fig)
     fig.suptitle(data.title, fontsize=11)
-    axes = []
+    axes: list[Axes] = []
     for i, panel in enumerate(data.panels):
-        kw = {"projection": "polar"} if panel.sectors else {}
+        kw: dict[str, object] = {"projection": "polar"} if panel.sectors else {}
         if data.share_x and axes and not panel.sectors:
             kw["sharex"] = axes[0]
         axes.append(fig.add_subplot(n_rows, n_cols, i + 1, **kw))
     for i, (ax, panel) in enumerate(zip(axes, data.panels)):
         last_row = i >= n - n_cols
         if panel.sectors:
-            _draw_sectors(fig, ax, panel)
+            _draw_sectors(fig, ax, panel.sectors, panel.title)
             continue
         if panel.patches:
             _draw_patches(fig, ax, panel.patches)
@@ -295,13 +309,14 @@ def draw(data: PlotData, *, width_in: float | None = None, height_in: float = 4.
             ax.set_yscale("log")
         for s in panel.series:
             ys = [math.nan if v is None else v for v in s.y]
-            kw = dict(STYLES[s.style])
+            style = STYLES[s.style].copy()
             if s.color:
-                kw["color"] = s.color
+                style["color"] = s.color
             if s.style == "bars":
-                ax.bar(s.x, ys, width=s.widths, label=s.label, alpha=0.45, edgecolor="0.3", linewidth=0.6, **kw)
+                assert s.widths is not None  # Series.__post_init__: bars have one width per x value
+                ax.bar(s.x, ys, width=s.widths, label=s.label, alpha=0.45, edgecolor="0.3", linewidth=0.6, **style)
             else:
-                ax.plot(s.x, ys, label=s.label, linewidth=1.6 if len(s.x) < 500 else 0.9, **kw)
+                ax.plot(s.x, ys, label=s.label, linewidth=1.6 if len(s.x) < 500 else 0.9, **style)
         for x, label in panel.x_marks:
             ax.axvline(x, color="tab:red", linestyle="--", linewidth=1.0, label=label)
         for y, label in panel.y_marks:
@@ -320,7 +335,8 @@ def draw(data: PlotData, *, width_in: float | None = None, height_in: float = 4.
         if panel.invert_y:
             ax.invert_yaxis()
         if panel.y_knots:
-            sec = ax.secondary_yaxis("right", functions=(lambda v: v / KNOT_M_S, lambda v: v * KNOT_M_S))
+            sec = ax.secondary_yaxis("right", functions=(lambda v: np.divide(v, KNOT_M_S),
+                                                            lambda v: np.multiply(v, KNOT_M_S)))
             sec.set_ylabel("speed [kn]")
         if panel.series or panel.x_marks or panel.y_marks or panel.x_spans_label:
             if data.share_x and n_rows > 1:  # stacked histories: the legend inside, top right,
@@ -334,7 +350,9 @@ def draw(data: PlotData, *, width_in: float | None = None, height_in: float = 4.
                 ax.legend(fontsize=7.5, loc="upper center", bbox_to_anchor=(0.5, -0.16), frameon=False)
     if data.notes:
         fig.text(0.01, 0.005, "\n".join(data.notes), fontsize=7, color="0.3", ha="left", va="bottom")
-        fig.get_layout_engine().set(rect=(0, 0.03 * n_notes + 0.01, 1, 1 - 0.03 * n_notes - 0.01))
+        layout = fig.get_layout_engine()
+        assert isinstance(layout, ConstrainedLayoutEngine)  # the figure's layout="constrained"
+        layout.set(rect=(0, 0.03 * n_notes + 0.01, 1, 1 - 0.03 * n_notes - 0.01))
     return fig
 
 
@@ -386,10 +404,9 @@ def _draw_mesh(fig: Figure, ax, m: Mesh) -> None:
     fig.colorbar(img, ax=ax, label=m.value_axis, shrink=0.9)
 
 
-def _draw_sectors(fig: Figure, ax, panel: Panel) -> None:
+def _draw_sectors(fig: Figure, ax, c: Sectors, title: str) -> None:
     from matplotlib.patches import Patch
 
-    c = panel.sectors
     width = math.radians(c.width_deg)
     for r, row in enumerate(c.categories):
         for a, cat in zip(c.angles_deg, row):
@@ -411,7 +428,7 @@ def _draw_sectors(fig: Figure, ax, panel: Panel) -> None:
     ax.tick_params(axis="y", labelsize=6.5)
     ax.set_rlabel_position(0.0)
     ax.grid(True, alpha=0.3)
-    ax.set_title(f"{panel.title}\n{c.angle_label}" if panel.title else c.angle_label, fontsize=8.5)
+    ax.set_title(f"{title}\n{c.angle_label}" if title else c.angle_label, fontsize=8.5)
     used = [k for k in c.colors if any(k in row for row in c.categories)]
     ax.legend(handles=[Patch(color=c.colors[k], label=k) for k in used], fontsize=7.5, loc="upper center",
               bbox_to_anchor=(0.5, -0.04), frameon=False, ncol=2)

@@ -158,9 +158,11 @@ def weibull_data(cell: dict, maxima) -> PlotData:
         series.append(Series(f"Weibull, {MAXIMUM_LIKELIHOOD}: eta {e2:.3g} m^3, xi {x2:.3g}", tuple(v.tolist()),
                              tuple(weibull_pdf(v, e2, x2).tolist()), MAXIMUM_LIKELIHOOD, "dashed", "tab:red"))
     # a shape xi < 1 makes the pdf infinite at V = 0: keep the axis to the bars (and curves past the first bin)
-    tallest = max(float(dens.max()), *(max(y for v_, y in zip(s.x, s.y) if v_ >= width) for s in series[1:]))
+    # (the pdf curves have no gaps: the None test only narrows Series.y)
+    tallest = max(float(dens.max()),
+                  *(max(y for v_, y in zip(s.x, s.y) if v_ >= width and y is not None) for s in series[1:]))
     top = 1.25 * tallest
-    clipped = any(max(s.y) > top for s in series[1:])
+    clipped = any(max(y for y in s.y if y is not None) > top for s in series[1:])
     panel = Panel(f"{x.size} maxima of separate water-on-deck occurrences, {cell.get('n_realisations', '?')} "
                   "realisation(s)", "water volume on deck V", "m^3", "probability density", "1/m^3", tuple(series),
                   y_max=top if clipped else None)
@@ -203,7 +205,8 @@ def table1_data(matrices: list[dict], quantity: str = "roll_extreme_deg") -> Plo
     for m in matrices:
         values, texts = [], []
         for row in m["cells"]:
-            vals, txt = [], []
+            vals: list[float | None] = []
+            txt: list[str] = []
             for c in row:
                 v = c.get(quantity)
                 if c.get("capsized"):
@@ -259,7 +262,7 @@ def polar_data(limits: dict, criteria: dict | None = None) -> PlotData:
         for r in states:
             unsafe = {float(u["heading_deg"]): u.get("criterion") for u in r["unsafe_headings"]}
             safe = {float(h) for h in r["safe_headings_deg"]}
-            line = []
+            line: list[str | None] = []
             for h in headings:
                 if h in safe:
                     line.append(SAFE)

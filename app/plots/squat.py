@@ -177,8 +177,8 @@ def _speed_grid(view: SquatStudyView, n: int = N_SPEEDS) -> list[float]:
 def default_speed_m_s(view: SquatStudyView) -> float:
     """Speed of the offset figures when none is asked for: the lowest allowable speed of the
     study if it has one (> 0), else 5 m/s, kept below the model's F_nh limit."""
-    speeds = [r.get("allowable_speed_m_s") for r in view.offsets]
-    speeds = [float(u) for u in speeds if u is not None and u > 0]
+    given = [r.get("allowable_speed_m_s") for r in view.offsets]
+    speeds = [float(u) for u in given if u is not None and u > 0]
     u = min(speeds) if speeds else DEFAULT_SPEED_M_S
     return min(u, 0.95 * view.speed_cap_m_s)
 
