@@ -27,6 +27,8 @@ import logging
 import math
 import time
 
+from starlette.types import ASGIApp, Receive, Scope, Send
+
 from .core.settings import Settings
 from .problems import MEDIA_TYPE, Problem, problem_body
 
@@ -79,7 +81,7 @@ class RateLimiter:
 
 
 class RateLimitMiddleware:
-    def __init__(self, app, settings: Settings):
+    def __init__(self, app: ASGIApp, settings: Settings):
         self.app = app
         self.enabled = settings.rate_limit_enabled
         self.limiter = RateLimiter(settings) if self.enabled else None
@@ -101,8 +103,9 @@ class RateLimitMiddleware:
                                 (b"retry-after", str(retry_after_s).encode())]})
         await send({"type": "http.response.body", "body": body})
 
-    async def __call__(self, scope, receive, send):
-        if not self.enabled or scope["type"] != "http" or scope.get("path") in EXEMPT_PATHS:
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        limiter = self.limiter  # None when rate limiting is not enabled
+        if limiter is None or scope["type"] != "http" or scope.get("path") in EXEMPT_PATHS:
             await self.app(scope, receive, send)
             return
         client = (scope.get("client") or ("unknown", 0))[0]
@@ -112,7 +115,7 @@ class RateLimitMiddleware:
                 key = value.decode("latin-1")
                 break
         try:
-            refused = await self._call(self.limiter.check, client, key)
+            refused = await self._call(limiter.check, client, key)
         except Exception as exc:  # storage (Redis) down: serve rather than refuse everyone
             log.warning("rate limit storage unavailable, request not counted: %s", exc)
             refused = None
@@ -129,6 +132,6 @@ class RateLimitMiddleware:
         await self.app(scope, receive, watch)
         if status and status[0] == 401:
             try:
-                await self._call(self.limiter.failed_authentication, client)
+                await self._call(limiter.failed_authentication, client)
             except Exception as exc:
                 log.warning("rate limit storage unavailable, failure not counted: %s", exc)
