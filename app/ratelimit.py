@@ -88,6 +88,7 @@ class RateLimitMiddleware:
 
     async def _call(self, fn, *args):
         """The limiter's calls: direct in memory, in a thread for a network storage (Redis)."""
+        assert self.limiter is not None  # __call__ calls the limiter only when it is enabled
         if self.limiter.in_memory:
             return fn(*args)
         from starlette.concurrency import run_in_threadpool

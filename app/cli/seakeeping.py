@@ -85,6 +85,7 @@ def _run(args) -> int:
     bar = ProgressBar(args.duration_s) if args.duration_s > 0 else None  # a bad duration: the library says why
 
     def progress(t_s, duration_s):
+        assert bar is not None  # the run is given progress only with a bar
         bar.show(t_s, f"seakeeping: simulated {t_s:.0f}/{duration_s:g} s")
 
     step = {} if args.dt_s is None else {"dt_s": args.dt_s}  # None: the engine's default step
