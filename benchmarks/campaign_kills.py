@@ -33,7 +33,15 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from tests.service._service_procs import (  # noqa: E402
-    TERMINAL, Api, Proc, backend_env, create_key, free_port, leftover_processes, service_env)
+    TERMINAL,
+    Api,
+    Proc,
+    backend_env,
+    create_key,
+    free_port,
+    leftover_processes,
+    service_env,
+)
 from tests.service.test_campaign_api import campaign  # noqa: E402
 from tests.service.test_campaign_e2e import expected_rows, get, realisation_rows, submit, wait  # noqa: E402
 from tests.service.test_campaign_faults import undisturbed_summaries  # noqa: E402

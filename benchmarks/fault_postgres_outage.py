@@ -38,7 +38,15 @@ sys.path.insert(0, str(ROOT))
 
 from tests.hardening._servers import PrivatePostgres, PrivateRedis  # noqa: E402
 from tests.service._service_procs import (  # noqa: E402
-    TERMINAL, Api, Proc, create_key, free_port, leftover_processes, offset_rows, service_env)
+    TERMINAL,
+    Api,
+    Proc,
+    create_key,
+    free_port,
+    leftover_processes,
+    offset_rows,
+    service_env,
+)
 
 STUDY = {"vessel": "mega-jumbo", "canal": {"width_m": 600, "depth_m": 19.65}, "offsets_m": [0.0, 60.0, 120.0],
          "gm_m": 5.0, "required_ukc_m": 1.0, "mesh": "coarse"}

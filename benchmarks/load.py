@@ -46,7 +46,7 @@ import sys
 import tempfile
 import time
 from collections import defaultdict
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import httpx
@@ -486,7 +486,7 @@ def main(argv=None) -> int:
         print("waiting for the seed studies to finish (a result to read)...", drain(svc.url, seeded, args.drain_s))
         base = asyncio.run(baseline(svc.url, keys[0], seed_jobs[keys[0]][0], args.baseline_n))
         args.loadavg = [os.getloadavg()[0]]
-        window = [datetime.now(timezone.utc)]
+        window = [datetime.now(UTC)]
         pids = api_pids(svc.proc.pid)
         api_cpu0, client_cpu0 = sum(map(cpu_s, pids)), time.process_time()
         serve_pid = svc.proc.pid
@@ -494,7 +494,7 @@ def main(argv=None) -> int:
                                  "postgresql": postgres_pids, "load client": lambda: [os.getpid()]})
         loaded, submitted, elapsed = asyncio.run(load(svc.url, keys, seed_jobs, args))
         args.loadavg.append(os.getloadavg()[0])
-        window.append(datetime.now(timezone.utc))
+        window.append(datetime.now(UTC))
         args.cpu = {"api_cpu_s": sum(map(cpu_s, pids)) - api_cpu0, "client_cpu_s": time.process_time() - client_cpu0}
         args.scheduling = scheduling.stop(elapsed, sum(len(v) for v in loaded.lat.values()))
         ended: dict = {}

@@ -54,13 +54,12 @@ def main(argv=None) -> int:
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
 
-    from solvers.hull.panelling import MESH_DENSITIES, panel_wetted_hull
-    from solvers.hull.vessel import load_vessel
-    from solvers.squat import added_mass, run_squat_study
-
     import numba
     from threadpoolctl import threadpool_info, threadpool_limits
 
+    from solvers.hull.panelling import MESH_DENSITIES, panel_wetted_hull
+    from solvers.hull.vessel import load_vessel
+    from solvers.squat import added_mass, run_squat_study
     from solvers.squat.double_body import offset_threads
 
     canal = {"width_m": 600.0, "depth_m": 19.65}

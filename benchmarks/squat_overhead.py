@@ -18,7 +18,6 @@ import json
 
 import numpy as np
 import scipy.linalg as sl
-
 from squat import best_time  # benchmarks/squat.py (this script's folder is on sys.path when run)
 
 

@@ -26,8 +26,8 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 from solvers.errors import InputError  # noqa: E402
-from solvers.hull.clip import clip_below  # noqa: E402
 from solvers.hull import catalogue_names, hydrostatics, load_vessel, panel_hull, panel_wetted_hull  # noqa: E402
+from solvers.hull.clip import clip_below  # noqa: E402
 from solvers.hull.panelling import MESH_DENSITIES  # noqa: E402
 
 OUT = Path(__file__).resolve().parent

@@ -500,8 +500,9 @@ def service_figures_section(run: dict) -> None:
     """The figures ``GET /v1/seakeeping-campaigns/{id}/plots/table1.png?quantity=...`` and
     ``.../plots/polar.png`` (and the dashboard) show for this result, drawn by ``app.plots.seakeeping``
     as ``app.api.campaign_plots`` calls it, saved in ``campaign/`` (``FIG_DIR``)."""
-    from app.plots.seakeeping import polar_data, table1_data
     from seakeeping import service_figure_markdown  # docs/validation/seakeeping.py
+
+    from app.plots.seakeeping import polar_data, table1_data
 
     result, request = stored_result(run)
     out("## 5. The service's figures for this campaign")

@@ -210,7 +210,7 @@ def main() -> int:
         xs = np.concatenate([te.a_m[:, 0], te.b_m[:, 0]])
         lines.append(f"| {h.name} | {fam} | {what} | {te.n_strips} | {te.strip_height_m.sum() / h.T:.2f} | "
                      f"{xs.min():.4g} to {xs.max():.4g} |")
-    lines += [f"| mega-jumbo | parametric container | none: refused (flat transom stern, no skeg) | - | - | - |", ""]
+    lines += ["| mega-jumbo | parametric container | none: refused (flat transom stern, no skeg) | - | - | - |", ""]
 
     # bank effect
     lines += ["## Beside a bank: DTC in the seed canal (600 m x 19.65 m), zero drift, 1 m/s", "",

@@ -14,12 +14,10 @@ from __future__ import annotations
 import os
 import time
 
-import numpy as np
-
+import solvers.squat.panelled_canal as pc
 from solvers.hull.analytic import spheroid, wigley
 from solvers.hull.mesh import Mesh
 from solvers.squat import DoubleBodySolver, RectangularCanal
-import solvers.squat.panelled_canal as pc
 
 RHO = 1000.0
 NOTES = """## What was wrong, and what changed

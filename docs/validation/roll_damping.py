@@ -30,8 +30,7 @@ import numpy as np  # noqa: E402
 from solvers.constants import G_M_S2  # noqa: E402
 from solvers.hull.vessel import load_vessel  # noqa: E402
 from solvers.seakeeping.model import build_model, ikeda_hull  # noqa: E402
-from solvers.seakeeping.roll_damping import (IkedaHull, ikeda_roll_damping, simplified_ikeda,  # noqa: E402
-                                             validity_warnings)
+from solvers.seakeeping.roll_damping import IkedaHull, ikeda_roll_damping, simplified_ikeda  # noqa: E402
 
 KNOT_M_S = 1852.0 / 3600.0
 EXAMPLE_B44_HAT = 0.010156148773301035  # the authors' program for their example ship (tests/seakeeping/test_roll_damping.py)

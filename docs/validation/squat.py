@@ -321,8 +321,13 @@ def service_figures(study: dict, offsets_m, mesh: str) -> list[tuple[str, str]]:
     """[(caption, path)] of the service's figures of ``study``, drawn by ``app.plots`` and saved as the
     API's PNG (``app.plots.figure.render``) in FIG_DIR."""
     from app.plots.figure import draw, render
-    from app.plots.squat import (allowable_speed_figure, pressure_data, side_force_figure, sinkage_offset_figure,
-                                 sinkage_speed_figure)
+    from app.plots.squat import (
+        allowable_speed_figure,
+        pressure_data,
+        side_force_figure,
+        sinkage_offset_figure,
+        sinkage_speed_figure,
+    )
 
     request, result, panels, cps = stored_study(study, offsets_m, mesh)
     u = SPEED_FOR_OFFSET_FIGS_M_S

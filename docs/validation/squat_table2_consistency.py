@@ -484,7 +484,7 @@ def conclusions(res, rows) -> list[str]:
     line = (f"* The plainly truncated image sum converges to Fairway's image Green function. On the coarse mesh the "
             f"radius truncation at R = {Rs[-1]:g} m still misses "
             + ", ".join(f"{(1 - rad[y][Rs[-1]].sinkage_m / s) * 100:.1f}" for y, s in zip(OFFSETS_M, s_c))
-            + f" % of the converged sinkage at 0/75/150/225 m, against "
+            + " % of the converged sinkage at 0/75/150/225 m, against "
             + ", ".join(f"{(1 - rad[y][Rs[-2]].sinkage_m / s) * 100:.1f}" for y, s in zip(OFFSETS_M, s_c))
             + f" % at R = {Rs[-2]:g} m (error ~ 1/R); "
             f"Richardson in 1/R from those two radii gives the converged value to "

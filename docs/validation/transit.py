@@ -95,7 +95,6 @@ def rao_limits():
 
 def squat_interpolation(quick: bool):
     """PCHIP through the lattice against direct solves at the mid-levels."""
-    from dataclasses import replace
 
     from solvers.hull.vessel import load_vessel
     from solvers.transit.definition import SquatOptions
@@ -134,7 +133,14 @@ def motion_interpolation():
     from solvers.hull.panelling import panel_wetted_hull
     from solvers.hull.vessel import load_vessel
     from solvers.transit.definition import HydroOptions
-    from solvers.transit.hydro import heading_weights, hydro_coefficients, keel_transfer, motion_rao, response_moments, rigid_body
+    from solvers.transit.hydro import (
+        heading_weights,
+        hydro_coefficients,
+        keel_transfer,
+        motion_rao,
+        response_moments,
+        rigid_body,
+    )
     from solvers.transit.plan import _omega_grid
     from solvers.waves import JonswapSpectrum
 

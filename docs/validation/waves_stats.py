@@ -27,12 +27,18 @@ from scipy import stats  # noqa: E402
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1]))
 
-from solvers.stats import (clopper_pearson, count_upcrossings, fit_weibull_least_squares,  # noqa: E402
-                           fit_weibull_ml, mttf_exponential, ochi_extreme, ochi_extreme_interval)
-from solvers.waves import (ITTCSpectrum, JonswapSpectrum, hs_estimate_std_m, realise,  # noqa: E402
-                           record_maximum_m, wavenumber_rad_m)
-from solvers.waves.realisation import DEFAULT_COMPONENTS, band_resolved_components  # noqa: E402
 from solvers.constants import G_M_S2  # noqa: E402
+from solvers.stats import (  # noqa: E402
+    clopper_pearson,
+    count_upcrossings,
+    fit_weibull_least_squares,
+    fit_weibull_ml,
+    mttf_exponential,
+    ochi_extreme,
+    ochi_extreme_interval,
+)
+from solvers.waves import ITTCSpectrum, JonswapSpectrum, hs_estimate_std_m, realise, record_maximum_m, wavenumber_rad_m  # noqa: E402
+from solvers.waves.realisation import DEFAULT_COMPONENTS, band_resolved_components  # noqa: E402
 
 SEA = ITTCSpectrum(5.0, 7.0)
 OUT = []

@@ -35,7 +35,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..validate import known_keys, number_at
-from .geometry import Bulwark, FreeingPort
+from .geometry import Bulwark
 from .mesh import Mesh
 
 FIELD = "arrangement"
@@ -266,7 +266,7 @@ def parse_arrangement(raw, hull, draft_m: float, lpp_m: float) -> Arrangement:
     :class:`~solvers.hull.geometry.HullGeometry`; its deck edge, or one taken
     from the mesh) and build the :class:`Arrangement`. Every rule broken is an
     :class:`InputError` naming the field."""
-    from .parametric.fishing import layout_ports, explicit_ports, required_freeing_port_area_m2
+    from .parametric.fishing import explicit_ports, layout_ports, required_freeing_port_area_m2
 
     known_keys(FIELD, raw, TOP_KEYS)
     edge = hull.deck_edge_m if hull.deck_edge_m is not None else deck_edge_from_mesh(hull.mesh, draft_m)

@@ -134,19 +134,19 @@ class Mesh:
         return float(np.sum(self.area_vectors * self.centers) / 3.0)
 
     # --- transformations ----------------------------------------------------------
-    def translated(self, dx: float = 0.0, dy: float = 0.0, dz: float = 0.0) -> "Mesh":
+    def translated(self, dx: float = 0.0, dy: float = 0.0, dz: float = 0.0) -> Mesh:
         return Mesh(self.vertices + np.array([dx, dy, dz]), self.faces, self.name, dict(self.meta))
 
-    def scaled(self, factor: float) -> "Mesh":
+    def scaled(self, factor: float) -> Mesh:
         return Mesh(self.vertices * float(factor), self.faces, self.name, dict(self.meta))
 
-    def rotated(self, matrix: np.ndarray, about=(0.0, 0.0, 0.0)) -> "Mesh":
+    def rotated(self, matrix: np.ndarray, about=(0.0, 0.0, 0.0)) -> Mesh:
         """Rotate by a 3x3 matrix about a point."""
         p = np.asarray(about, dtype=float)
         v = (self.vertices - p) @ np.asarray(matrix, dtype=float).T + p
         return Mesh(v, self.faces, self.name, dict(self.meta))
 
-    def flipped(self) -> "Mesh":
+    def flipped(self) -> Mesh:
         """Reverse every panel's orientation (normals to the other side)."""
         f = self.faces
         tri = self.is_triangle
@@ -155,13 +155,13 @@ class Mesh:
         nf[tri] = np.column_stack([f[tri, 2], f[tri, 1], f[tri, 0], f[tri, 0]])
         return Mesh(self.vertices, nf, self.name, dict(self.meta))
 
-    def mirrored(self, axis: int = 1) -> "Mesh":
+    def mirrored(self, axis: int = 1) -> Mesh:
         """The mirror image through the plane x_axis = 0, orientation kept outward."""
         v = self.vertices.copy()
         v[:, axis] *= -1.0
         return Mesh(v, self.faces, self.name, dict(self.meta)).flipped()
 
-    def __add__(self, other: "Mesh") -> "Mesh":
+    def __add__(self, other: Mesh) -> Mesh:
         return Mesh(
             np.vstack([self.vertices, other.vertices]),
             np.vstack([self.faces, other.faces + len(self.vertices)]),
@@ -169,7 +169,7 @@ class Mesh:
             dict(self.meta),
         )
 
-    def extract(self, mask: np.ndarray) -> "Mesh":
+    def extract(self, mask: np.ndarray) -> Mesh:
         """Panels where ``mask`` is true (vertices kept; unused ones harmless)."""
         return Mesh(self.vertices, self.faces[np.asarray(mask)], self.name, dict(self.meta))
 

@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..jsonfile import read_json_object
 from ..errors import InputError, require_finite, require_positive_finite
+from ..jsonfile import read_json_object
 from ..validate import known_keys
 from .checks import MeshReport
 from .formats import UNITS_TO_M, read_mesh

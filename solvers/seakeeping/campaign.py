@@ -41,8 +41,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..jsonfile import read_json_object
 from ..errors import InputError, LimitError
+from ..jsonfile import read_json_object
 from ..stats.extremes import HOURS_3_S
 from ..validate import known_keys, non_empty_list, number
 from .simulation import DEFAULT_DT_S

@@ -939,7 +939,7 @@ _NO_ROW_CACHE = RowCache(np.full(3, np.nan), np.zeros((0, 0)), np.zeros((0, 0)),
 ``WaveField.amp`` may change between calls at the same t)."""
 
 
-def row_cache(n_panels_span_m: float, waves: "WaveField"):
+def row_cache(n_panels_span_m: float, waves: WaveField):
     """Row-0 cache arrays of :func:`_fk_kernel_expansion` for hulls whose panel centres lie
     within ``n_panels_span_m`` (m) of G, for the sea ``waves``."""
     n = waves.amp.shape[0]
@@ -1034,7 +1034,7 @@ class FroudeKrylov:
         self._work = FKWork(self._force, self._moment, self.wet_area_m2, self.elevation_m, self._world, self._buf)
 
     @classmethod
-    def from_mesh(cls, mesh, cog_ship_m, **kw) -> "FroudeKrylov":
+    def from_mesh(cls, mesh, cog_ship_m, **kw) -> FroudeKrylov:
         """Panels of a ship-frame mesh, corners taken relative to G."""
         corners = mesh.vertices[mesh.faces] - np.asarray(cog_ship_m, dtype=float)
         return cls(corners, mesh.is_triangle, **kw)

@@ -99,7 +99,7 @@ class HydroDatabase:
         os.replace(tmp, path)
 
     @classmethod
-    def load(cls, path: str | os.PathLike) -> "HydroDatabase":
+    def load(cls, path: str | os.PathLike) -> HydroDatabase:
         with np.load(path, allow_pickle=False) as d:
             if int(d["version"]) != CACHE_VERSION:
                 raise ValueError(f"{path}: hydrodynamic cache version {int(d['version'])}, expected {CACHE_VERSION}")

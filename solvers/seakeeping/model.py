@@ -266,8 +266,13 @@ def model_roll_damping(vessel, roll_damping, mass, kg_m: float, gm_m: float, db,
     (see the module docstring for the order of precedence). The natural roll
     frequency uses the roll added inertia of the BEM at that frequency
     (fixed-point iteration) or none without hydrodynamics."""
-    from .roll_damping import (RollDamping, critical_fraction_damping, decay_damping, ikeda_roll_damping,
-                               parse_roll_damping)
+    from .roll_damping import (
+        RollDamping,
+        critical_fraction_damping,
+        decay_damping,
+        ikeda_roll_damping,
+        parse_roll_damping,
+    )
 
     i44 = mass.inertia_kg_m2[0, 0]
     c44 = mass.mass_kg * G_M_S2 * gm_m

@@ -46,8 +46,15 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from .froude_krylov import (FKHull, FKSea, FKWork, RowCache, _elevation_expansion, _elevation_from_row,
-                            _fk_kernel_expansion)
+from .froude_krylov import (
+    FKHull,
+    FKSea,
+    FKWork,
+    RowCache,
+    _elevation_expansion,
+    _elevation_from_row,
+    _fk_kernel_expansion,
+)
 from .water_on_deck import _deck_rate_and_loads, _place
 
 STATUS_RUNNING, STATUS_CAPSIZED, STATUS_DIVERGED = 0, 1, 2

@@ -69,7 +69,7 @@ class LateralProfile:
     dx_m: float
 
     @classmethod
-    def of(cls, wetted: Mesh, n_stations: int = N_STATIONS) -> "LateralProfile":
+    def of(cls, wetted: Mesh, n_stations: int = N_STATIONS) -> LateralProfile:
         """From a wetted mesh in the water frame (z = 0 at the waterline, at
         zero drift): midpoint stations, each section's depth and breadth."""
         v, f = wetted.vertices, wetted.faces

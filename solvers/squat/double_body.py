@@ -42,17 +42,28 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from typing import NamedTuple
 
-import numpy as np
 import numba
+import numpy as np
 from numba import njit, prange
 from scipy.spatial import cKDTree
 
 from ..constants import RHO_SEA_WATER_KG_M3
 from ..errors import InputError, LimitError
 from ..hull.mesh import Mesh
-from .green import (RHO_MODAL, GreenKind, column_table, green_params, near_image_maps, own_family_far_s,
-                    own_family_log_s, own_family_table_s, remainder_w, wall_family_far_s)
-from .far_walls import aca as _aca, far_wall_blocks, periodic_wall_low_rank
+from .far_walls import aca as _aca
+from .far_walls import far_wall_blocks, periodic_wall_low_rank
+from .green import (
+    RHO_MODAL,
+    GreenKind,
+    column_table,
+    green_params,
+    near_image_maps,
+    own_family_far_s,
+    own_family_log_s,
+    own_family_table_s,
+    remainder_w,
+    wall_family_far_s,
+)
 from .kernels import MID_RATIO, gauss_nodes, gauss_sd_nodes, panel_arrays, panel_centers, panel_sd_q
 from .mirror import LAPACK_LOCK, DenseOwnBlock, MirrorSymmetricOwnBlock
 

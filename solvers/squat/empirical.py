@@ -69,8 +69,8 @@ channel field); :func:`all_estimates` leaves them out.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 from solvers.constants import G_M_S2
 from solvers.errors import InputError, require_finite, require_positive_finite

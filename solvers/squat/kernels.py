@@ -22,7 +22,6 @@ import math
 import numpy as np
 from numba import njit
 
-
 MID_RATIO = 2.0  # between MID_RATIO and far_ratio panel sizes: 2 x 2 Gauss points
 
 _G0 = 0.5 - 0.5 / math.sqrt(3.0)

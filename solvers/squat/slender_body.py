@@ -118,7 +118,7 @@ class SectionalCurves:
         """int x^2 B dx about midship, exact for piecewise-linear B."""
         return float(_poly_lin_integral(self.x_m, self.beam_m, 2))
 
-    def closed_transom(self, closure_m: float) -> "SectionalCurves":
+    def closed_transom(self, closure_m: float) -> SectionalCurves:
         """The curves with the aft end closed linearly to S = B = 0 over
         ``closure_m`` behind the first station (no change if already 0)."""
         closure_m = require_positive_finite("transom_closure_m", closure_m)

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..constants import G_M_S2, RHO_SEA_WATER_KG_M3
 from ..errors import InputError, require_finite, require_positive_finite
-from .canal import RectangularCanal, SectionCanal, check_offset, make_canal
+from .canal import RectangularCanal, check_offset, make_canal
 from .speeds import at_speeds, check_below_limit, check_free_surface_speeds, check_speeds, free_surface_at_speeds
 from .squat import ShipParticulars, shallow_water_factor, squat_at_speed, squat_from_forces
 

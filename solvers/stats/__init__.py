@@ -7,12 +7,35 @@
 * :mod:`.campaign` - campaign cells pooled over realisations, operational limits.
 """
 from .campaign import campaign_limits, line_limit, summarise_cell, table1_matrices
-from .extremes import (HOURS_3_S, check_risk, count_exceedances, count_periods, count_upcrossings,
-                       event_maxima, ochi_extreme, rayleigh_max_exceedance, scaled_count)
-from .intervals import (Interval, bootstrap_interval, bootstrap_interval_weighted, clopper_pearson,
-                        mttf_exponential, ochi_extreme_interval, pooled_ochi_extreme)
-from .weibull import (WeibullExtreme, WeibullFit, fisher_covariance, fit_weibull_least_squares, fit_weibull_ml,
-                      rice_bin_count, weibull_extreme)
+from .extremes import (
+                       HOURS_3_S,
+                       check_risk,
+                       count_exceedances,
+                       count_periods,
+                       count_upcrossings,
+                       event_maxima,
+                       ochi_extreme,
+                       rayleigh_max_exceedance,
+                       scaled_count,
+)
+from .intervals import (
+                       Interval,
+                       bootstrap_interval,
+                       bootstrap_interval_weighted,
+                       clopper_pearson,
+                       mttf_exponential,
+                       ochi_extreme_interval,
+                       pooled_ochi_extreme,
+)
+from .weibull import (
+                       WeibullExtreme,
+                       WeibullFit,
+                       fisher_covariance,
+                       fit_weibull_least_squares,
+                       fit_weibull_ml,
+                       rice_bin_count,
+                       weibull_extreme,
+)
 
 __all__ = [
     "HOURS_3_S", "Interval", "WeibullExtreme", "WeibullFit", "bootstrap_interval", "bootstrap_interval_weighted",

@@ -36,8 +36,7 @@ from solvers.errors import InputError
 
 from .extremes import HOURS_3_S
 from .intervals import clopper_pearson, mttf_exponential, ochi_extreme_interval, pooled_ochi_extreme
-from .weibull import (VM_KEYS, capacity_note, fit_weibull_least_squares, vm_block, vm_exceeds_capacity,
-                      weibull_extreme)
+from .weibull import VM_KEYS, capacity_note, fit_weibull_least_squares, vm_block, vm_exceeds_capacity, weibull_extreme
 
 VM_BOOTSTRAP_RESAMPLES = 200  # each refits the LS Weibull (~4 ms): ~1 s a cell
 MIN_WEIBULL_EVENTS = 5  # fewest maxima solvers.stats.weibull fits two parameters to

@@ -16,7 +16,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
@@ -172,7 +172,7 @@ def parse_utc(field_name: str, text) -> float:
 
 
 def format_utc(t_s: float) -> str:
-    return datetime.fromtimestamp(round(float(t_s), 3), tz=timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    return datetime.fromtimestamp(round(float(t_s), 3), tz=UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
 
 
 def _obj(d, name: str, keys: set) -> dict:

@@ -11,8 +11,7 @@ with m0 = Hs^2/16 exactly.
                   duration_s=1000.0, seed=1)
     zeta = sea.elevation_m(x_m, 0.0, t_s, frame_speed_m_s=3.087)
 """
-from .dispersion import (encounter_frequency_rad_s, group_speed_m_s, phase_speed_m_s,
-                         wavenumber_rad_m)
+from .dispersion import encounter_frequency_rad_s, group_speed_m_s, phase_speed_m_s, wavenumber_rad_m
 from .realisation import MAX_COMPONENTS, STRETCHINGS, Kinematics, WaveRealisation, realise, record_maximum_m
 from .sampling import hs_estimate_std_m, m0_estimate_std_m2
 from .spectra import ITTCSpectrum, JonswapSpectrum, WaveSpectrum, spectral_moments, wave_steepness

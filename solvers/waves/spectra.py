@@ -47,6 +47,7 @@ Tz/Tp depends on gamma only (0.710 at 1, 0.777 at 3.3); use
 from __future__ import annotations
 
 import math
+
 import numpy as np
 from scipy import integrate, optimize, special
 
@@ -277,7 +278,7 @@ class JonswapSpectrum(WaveSpectrum):
         return hash((type(self).__name__,) + self._key())
 
     @classmethod
-    def from_tz(cls, hs_m: float, tz_s: float, gamma: float = 3.3) -> "JonswapSpectrum":
+    def from_tz(cls, hs_m: float, tz_s: float, gamma: float = 3.3) -> JonswapSpectrum:
         """JONSWAP whose mean zero up-crossing period is ``tz_s`` [s] (Tz/Tp depends on gamma only)."""
         tz = _within("tz_s", tz_s, PERIOD_RANGE_S, "s")
         unit = cls(1.0, 1.0, gamma)

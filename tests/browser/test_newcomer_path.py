@@ -14,10 +14,9 @@ import httpx
 import pytest
 
 from tests.browser.test_api_docs import offline
-from tests.browser.test_dashboard import (ARTIFACTS, TINY_CAMPAIGN, browser, new_page,  # noqa: F401  (fixture)
-                                          sign_in, wait_for_success)
+from tests.browser.test_dashboard import ARTIFACTS, TINY_CAMPAIGN, browser, new_page, sign_in, wait_for_success  # noqa: F401  (fixture)
 from tests.conftest import ROOT
-from tests.service._service_procs import FAIRWAY, Api, Proc, free_port
+from tests.service._service_procs import Api, Proc, free_port
 
 pytestmark = pytest.mark.slow
 

@@ -15,7 +15,16 @@ import httpx
 import pytest
 
 from app.cli.service import SERVE_WORKER_NICE
-from tests.service._service_procs import FAIRWAY, Api, Proc, children, create_key, free_port, leftover_processes, service_env
+from tests.service._service_procs import (
+    FAIRWAY,
+    Api,
+    Proc,
+    children,
+    create_key,
+    free_port,
+    leftover_processes,
+    service_env,
+)
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(180)]
 

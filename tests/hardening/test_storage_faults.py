@@ -8,7 +8,6 @@ of ``check_home`` below still run."""
 from __future__ import annotations
 
 import errno
-import os
 import sqlite3
 import subprocess
 import time

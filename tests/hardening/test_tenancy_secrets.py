@@ -12,9 +12,8 @@ from sqlalchemy import update
 
 from app.db import session_scope
 from app.models import Job
-from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
-
 from tests.hardening.test_solver_properties import MEGA_JUMBO
+from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
 
 pytestmark = pytest.mark.slow
 

@@ -15,7 +15,13 @@ from solvers.errors import InputError
 from solvers.hull.checks import check_mesh
 from solvers.hull.hydrostatics import hydrostatics
 from solvers.hull.parametric import build_parametric
-from solvers.hull.parametric.fishing import FishingForm, build, required_freeing_port_area_m2, standard_sheer_m, validate
+from solvers.hull.parametric.fishing import (
+    FishingForm,
+    build,
+    required_freeing_port_area_m2,
+    standard_sheer_m,
+    validate,
+)
 from solvers.hull.stability import gz_curve
 from solvers.hull.stability_criteria import is_code_2008_fishing
 from solvers.hull.vessel import load_vessel

@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 from solvers.errors import InputError
-from solvers.hull.formats import read_mesh, write_mesh
-from solvers.hull.formats import _io
+from solvers.hull.formats import _io, read_mesh, write_mesh
 from solvers.hull.formats.stl import write_stl
 from solvers.hull.mesh import Mesh
 

@@ -8,8 +8,15 @@ import pytest
 from solvers.hull.analytic import wigley
 from solvers.hull.clip import chain_segments, clip_below
 from solvers.hull.mesh import Mesh
-from solvers.hull.panelling import (CORNER_ANGLE_RAD, _faces_spanning, _interp1, _resample, _resample_arrays,
-                                    _resample_nb, _section_curve)
+from solvers.hull.panelling import (
+    CORNER_ANGLE_RAD,
+    _faces_spanning,
+    _interp1,
+    _resample,
+    _resample_arrays,
+    _resample_nb,
+    _section_curve,
+)
 
 from .conftest import make_box
 

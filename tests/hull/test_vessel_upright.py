@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from dataclasses import asdict, replace
 
-import pytest
-
 from solvers.hull.hydrostatics import hydrostatics
 from solvers.hull.vessel import load_vessel
 

@@ -20,8 +20,15 @@ from solvers.hull.analytic import wigley
 from solvers.hull.clip import clip_below
 from solvers.hull.hydrostatics import clip_at_waterline, hydrostatics
 from solvers.hull.mesh import Mesh
-from solvers.hull.panelling import (CLOSURE_TOL, MESH_DENSITIES, _follow_ends, _section_curve, check_closed,
-                                    panel_wetted_hull, wetted_closure)
+from solvers.hull.panelling import (
+    CLOSURE_TOL,
+    MESH_DENSITIES,
+    _follow_ends,
+    _section_curve,
+    check_closed,
+    panel_wetted_hull,
+    wetted_closure,
+)
 from solvers.hull.vessel import load_vessel
 from solvers.squat.double_body import check_wetted_mesh
 

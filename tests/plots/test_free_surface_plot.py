@@ -10,10 +10,17 @@ from app.db import session_scope
 from app.models import Job, SquatOffsetResult, utcnow
 from app.plots import render
 from app.plots.figure import PlotUnavailable
-from app.plots.squat import (allowable_speed_data, free_surface_data, free_surface_figure, side_force_data,
-                             sinkage_offset_data, sinkage_speed_data)
+from app.plots.squat import (
+    allowable_speed_data,
+    free_surface_data,
+    free_surface_figure,
+    side_force_data,
+    sinkage_offset_data,
+    sinkage_speed_data,
+)
 from solvers.errors import InputError
-from tests.plots._study import free_surface_study, study as double_body_study
+from tests.plots._study import free_surface_study
+from tests.plots._study import study as double_body_study
 from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
 
 OFFSETS = [150.0, 0.0, 75.0]

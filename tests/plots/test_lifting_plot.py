@@ -6,8 +6,14 @@ from __future__ import annotations
 import pytest
 
 from app.plots.figure import PlotUnavailable
-from app.plots.squat import (FAIRWAY_LIFTING, free_surface_data, pressure_data, side_force_data, sinkage_offset_data,
-                             sinkage_speed_data)
+from app.plots.squat import (
+    FAIRWAY_LIFTING,
+    free_surface_data,
+    pressure_data,
+    side_force_data,
+    sinkage_offset_data,
+    sinkage_speed_data,
+)
 from tests.plots._study import lifting_study, study
 
 OFFSETS = [150.0, 0.0, 75.0]

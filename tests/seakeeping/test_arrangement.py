@@ -15,10 +15,10 @@ import pytest
 from solvers.errors import InputError
 from solvers.hull.stability import gz_curve
 from solvers.hull.vessel import CATALOGUE_DIR, load_vessel
+from solvers.seakeeping import stepper
+from solvers.seakeeping.froude_krylov import WaveField
 from solvers.seakeeping.model import build_model
 from solvers.seakeeping.simulation import _Dynamics, simulate
-from solvers.seakeeping.froude_krylov import WaveField
-from solvers.seakeeping import stepper
 from solvers.waves import ITTCSpectrum, realise
 
 OPEN = json.loads((CATALOGUE_DIR / "fishing-24-open-well.json").read_text())

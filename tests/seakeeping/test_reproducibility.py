@@ -6,7 +6,6 @@ draw from NumPy's global random state: two builds of one model differed in
 the last bits of ``radiation.a`` and a record near a capsize could change its
 outcome. Coarse meshes and short records keep this file to well under a minute.
 """
-import hashlib
 import json
 import math
 import os

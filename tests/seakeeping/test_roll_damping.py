@@ -9,9 +9,16 @@ import pytest
 from solvers.errors import InputError
 from solvers.hull.analytic import box_barge
 from solvers.hull.vessel import load_vessel
-from solvers.seakeeping.roll_damping import (IkedaHull, critical_fraction_damping, decay_damping,
-                                             ikeda_roll_damping, midship_section_area_m2, parse_roll_damping,
-                                             simplified_ikeda, validity_warnings)
+from solvers.seakeeping.roll_damping import (
+    IkedaHull,
+    critical_fraction_damping,
+    decay_damping,
+    ikeda_roll_damping,
+    midship_section_area_m2,
+    parse_roll_damping,
+    simplified_ikeda,
+    validity_warnings,
+)
 
 # Kawahara, Maekawa & Ikeda (2009): the example ship of their figures, L/B 6, B/d 4, C_b 0.65, C_m 0.98,
 # phi_a 10 deg, b_BK/B 0.025, l_BK/L 0.2, here at OG/d = -0.2, w_hat = 0.6, L = 300 m (g = 9.81 as the

@@ -13,10 +13,10 @@ import pytest
 
 from solvers.errors import InputError
 from solvers.seakeeping import stepper
+from solvers.seakeeping.froude_krylov import WaveField
 from solvers.seakeeping.model import build_model
 from solvers.seakeeping.radiation import PairFit, RadiationModel, StateSpaceKernel
 from solvers.seakeeping.simulation import _Dynamics, diffraction_coefficients, simulate
-from solvers.seakeeping.froude_krylov import WaveField
 from solvers.waves import CosineSpreading, ITTCSpectrum, realise
 
 U = 6 * 1852 / 3600

@@ -95,8 +95,9 @@ def test_one_name_for_the_required_clearance_and_the_clis_mesh_default(service):
     assert got["required_ukc_m"] == 1.0 and "required_keel_clearance_m" not in got
     assert got["mesh"] == "medium"  # as fairway squat --mesh (docs/validation/squat_convergence.md)
     assert service.dispatch.enqueued[-1][2] == 120 + 60 * 6 * 4  # the medium mesh's work
-    from app.cli.squat import register  # the CLI's default is the same
     import argparse
+
+    from app.cli.squat import register  # the CLI's default is the same
     sub = argparse.ArgumentParser().add_subparsers()
     register(sub)
     assert sub.choices["squat"].get_default("mesh") == got["mesh"]
@@ -361,9 +362,8 @@ def test_healthz(service):
     assert r.status_code == 200 and r.json()["broker"] == "ok"
     # no worker process has a heartbeat row here: the API is up, jobs would wait
     assert r.json()["status"] == "degraded" and r.json()["workers"]["alive"] == 0
-    from workers.liveness import WorkerBeat
-
     from app.db import database
+    from workers.liveness import WorkerBeat
 
     WorkerBeat(database(service.settings), "h:1", service.settings.queue, 1.0).set("warming")
     assert service.client.get("/healthz").json()["status"] == "warming up"

@@ -18,9 +18,18 @@ import time
 
 import pytest
 
-from tests.service._service_procs import TERMINAL, Api, Proc, backend_env, create_key, free_port, leftover_processes, service_env
+from tests.service._service_procs import (
+    TERMINAL,
+    Api,
+    Proc,
+    backend_env,
+    create_key,
+    free_port,
+    leftover_processes,
+    service_env,
+)
 from tests.service.test_campaign_api import campaign
-from tests.service.test_campaign_e2e import expected_rows, realisation_rows, submit, get, wait
+from tests.service.test_campaign_e2e import expected_rows, get, realisation_rows, submit, wait
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(300)]
 

@@ -10,10 +10,10 @@ from sqlalchemy import select, update
 from app.db import database, dispose_all
 from app.models import CampaignRealisation, Job, Organisation, utcnow
 from solvers.errors import InputError
+from solvers.seakeeping.version import engine_version
 from tests.service.test_campaign_api import campaign
 from workers import seakeeping
 from workers.jobstate import claim
-from solvers.seakeeping.version import engine_version
 
 ENGINE = engine_version()
 

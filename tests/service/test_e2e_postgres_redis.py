@@ -16,8 +16,8 @@ from tests.service._service_procs import (
     create_key,
     fairway,
     free_port,
-    offset_rows,
     leftover_processes,
+    offset_rows,
     service_env,
 )
 from tests.service.test_e2e import STUDY, check_study

@@ -22,8 +22,8 @@ from tests.service._service_procs import (
     backend_env,
     create_key,
     free_port,
-    offset_rows,
     leftover_processes,
+    offset_rows,
     service_env,
 )
 

@@ -7,10 +7,9 @@ from datetime import timedelta
 
 from sqlalchemy import update
 
-from app.models import Job, WorkerProcess, utcnow
+from app.models import WorkerProcess, utcnow
 from tests.service.test_workers import age, db, new_job, row, settings  # noqa: F401  (fixtures)
 from workers import liveness
-from workers.config import WorkerSettings
 from workers.jobstate import claim, requeue_stale
 from workers.runner import DETACHED, run_job
 

@@ -9,8 +9,7 @@ from solvers.hull.analytic import box_barge, wigley
 from solvers.hull.clip import clip_below
 from solvers.hull.hydrostatics import to_water_frame
 from solvers.hull.mesh import Mesh
-from solvers.squat.cross_flow import (SHALLOW_CD, LateralProfile, cross_flow_forces, hoerner_cd,
-                                      shallow_water_cd)
+from solvers.squat.cross_flow import SHALLOW_CD, LateralProfile, cross_flow_forces, hoerner_cd, shallow_water_cd
 
 RHO = 1025.0
 

@@ -4,13 +4,18 @@ benchmarks/squat.py and docs/validation/squat_convergence.py."""
 import json
 import math
 
-import numpy as np
 import pytest
 
 from solvers.errors import InputError, LimitError
 from solvers.hull.analytic import sphere, wigley
-from solvers.squat import (DoubleBodySolver, RectangularCanal, allowable_speed, run_squat_study,
-                           shallow_water_factor, sinkage_trim)
+from solvers.squat import (
+    DoubleBodySolver,
+    RectangularCanal,
+    allowable_speed,
+    run_squat_study,
+    shallow_water_factor,
+    sinkage_trim,
+)
 
 SEED_CANAL = {"width_m": 600.0, "depth_m": 19.65}
 SEED_OFFSETS = [0.0, 75.0, 150.0, 225.0]

@@ -1,6 +1,5 @@
 """Surface gradients of panel values: the least-squares fit on a row of slivers, the edge gradient."""
 import numpy as np
-import pytest
 
 from solvers.hull.mesh import Mesh
 from solvers.squat.double_body import EdgeGradient, SurfaceGradient

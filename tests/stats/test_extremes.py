@@ -4,8 +4,16 @@ import numpy as np
 import pytest
 
 from solvers.errors import InputError
-from solvers.stats import (HOURS_3_S, count_exceedances, count_periods, count_upcrossings, event_maxima,
-                           ochi_extreme, rayleigh_max_exceedance, scaled_count)
+from solvers.stats import (
+    HOURS_3_S,
+    count_exceedances,
+    count_periods,
+    count_upcrossings,
+    event_maxima,
+    ochi_extreme,
+    rayleigh_max_exceedance,
+    scaled_count,
+)
 from solvers.waves import ITTCSpectrum, realise, record_maximum_m
 from solvers.waves.realisation import band_resolved_components
 

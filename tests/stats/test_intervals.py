@@ -5,8 +5,13 @@ import pytest
 from scipy import stats
 
 from solvers.errors import InputError
-from solvers.stats.intervals import (bootstrap_interval, clopper_pearson, mttf_exponential,
-                                     ochi_extreme_interval, pooled_ochi_extreme)
+from solvers.stats.intervals import (
+    bootstrap_interval,
+    clopper_pearson,
+    mttf_exponential,
+    ochi_extreme_interval,
+    pooled_ochi_extreme,
+)
 
 TRIALS = 2000
 SIGMA_95 = math.sqrt(0.95 * 0.05 / TRIALS)  # binomial std of an estimated coverage of 0.95

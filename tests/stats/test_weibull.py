@@ -4,8 +4,14 @@ import numpy as np
 import pytest
 
 from solvers.errors import InputError
-from solvers.stats.weibull import (WeibullFit, fisher_covariance, fit_weibull_least_squares, fit_weibull_ml,
-                                   rice_bin_count, weibull_extreme)
+from solvers.stats.weibull import (
+    WeibullFit,
+    fisher_covariance,
+    fit_weibull_least_squares,
+    fit_weibull_ml,
+    rice_bin_count,
+    weibull_extreme,
+)
 
 ETA, XI = 5.0, 1.4
 

@@ -11,8 +11,14 @@ import numpy as np
 import pytest
 
 from solvers.hull.analytic import box_barge
-from solvers.transit.hydro import (heading_weights, hydro_coefficients, keel_transfer, motion_rao,
-                                   response_moments, rigid_body)
+from solvers.transit.hydro import (
+    heading_weights,
+    hydro_coefficients,
+    keel_transfer,
+    motion_rao,
+    response_moments,
+    rigid_body,
+)
 from solvers.waves import JonswapSpectrum, wavenumber_rad_m
 
 pytestmark = pytest.mark.slow

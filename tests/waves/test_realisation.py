@@ -4,13 +4,12 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from solvers.constants import G_M_S2 as G, RHO_SEA_WATER_KG_M3 as RHO
+from solvers.constants import G_M_S2 as G
+from solvers.constants import RHO_SEA_WATER_KG_M3 as RHO
 from solvers.errors import InputError, LimitError
 from solvers.stats.extremes import count_upcrossings
-from solvers.waves import (CosineSpreading, ITTCSpectrum, JonswapSpectrum, WaveRealisation,
-                           m0_estimate_std_m2, realise)
-from solvers.waves.realisation import (DEFAULT_COMPONENTS, MAX_COMPONENTS, MIN_COMPONENTS,
-                                       band_resolved_components)
+from solvers.waves import CosineSpreading, ITTCSpectrum, JonswapSpectrum, WaveRealisation, m0_estimate_std_m2, realise
+from solvers.waves.realisation import DEFAULT_COMPONENTS, MAX_COMPONENTS, MIN_COMPONENTS, band_resolved_components
 
 SEA = ITTCSpectrum(5.0, 7.0)
 
