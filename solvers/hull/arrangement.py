@@ -191,7 +191,7 @@ class _DeckSurface:
     """z of the deck at (x, y): linear on the deck panels' vertices, the deck at side outside them."""
 
     def __init__(self, mesh: Mesh, draft_m: float, deck_edge: np.ndarray):
-        from scipy.interpolate import LinearNDInterpolator
+        from scipy.interpolate import LinearNDInterpolator  # noqa: PLC0415 scipy.interpolate adds 0.1-0.15 s to every `import solvers.hull`; only the deck surface needs it
 
         deck = (mesh.normals[:, 2] > 0.7) & (mesh.centers[:, 2] > draft_m)
         v = mesh.vertices[np.unique(mesh.faces[deck])]
@@ -266,7 +266,7 @@ def parse_arrangement(raw, hull, draft_m: float, lpp_m: float) -> Arrangement:
     :class:`~solvers.hull.geometry.HullGeometry`; its deck edge, or one taken
     from the mesh) and build the :class:`Arrangement`. Every rule broken is an
     :class:`InputError` naming the field."""
-    from .parametric.fishing import explicit_ports, layout_ports, required_freeing_port_area_m2
+    from .parametric.fishing import explicit_ports, layout_ports, required_freeing_port_area_m2  # noqa: PLC0415 the parametric hull builders load scipy.optimize (0.1 s on every `import solvers.hull`); only freeing-port layout needs them
 
     known_keys(FIELD, raw, TOP_KEYS)
     edge = hull.deck_edge_m if hull.deck_edge_m is not None else deck_edge_from_mesh(hull.mesh, draft_m)

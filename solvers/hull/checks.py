@@ -13,8 +13,11 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 
 from ..errors import InputError
+from .clip import chain_ids
 from .mesh import Mesh
 
 #: Vertices closer than this fraction of the bounding-box diagonal are one vertex.
@@ -138,9 +141,6 @@ def edge_stats(mesh: Mesh) -> dict:
 
 def face_components(mesh: Mesh) -> np.ndarray:
     """Connected piece index of every face (faces sharing an edge are connected)."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
     f = mesh.faces
     nf, nv = len(f), len(mesh.vertices)
     a, b = f.ravel(), np.roll(f, -1, axis=1).ravel()
@@ -161,9 +161,6 @@ def orient_consistently(mesh: Mesh, field: str = "hull.mesh") -> tuple[Mesh, int
     facet. Returns (mesh, number of facets flipped); a non-orientable surface
     raises InputError. The outward/inward choice is made afterwards from the
     enclosed volume (:func:`clean_mesh`)."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
     f = mesh.faces
     nf, nv = len(f), len(mesh.vertices)
     a = f
@@ -248,7 +245,6 @@ def close_top(mesh: Mesh, field: str = "hull.mesh") -> tuple[Mesh, int]:
     for u, w in zip(a.tolist(), b.tolist()):
         if (w, u) not in directed:
             nxt[w] = u
-    from .clip import chain_ids
     loops = chain_ids(np.array(list(nxt.items()), dtype=np.int64))
     verts = [mesh.vertices]
     faces = [mesh.faces]

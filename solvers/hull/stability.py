@@ -71,7 +71,7 @@ class GZCurve:
     meta: dict = field(default_factory=dict)
 
     def interpolant(self):
-        from scipy.interpolate import PchipInterpolator
+        from scipy.interpolate import PchipInterpolator  # noqa: PLC0415 scipy.interpolate adds 0.1-0.15 s to every `import solvers.hull`; only a GZ interpolant needs it
         return PchipInterpolator(self.heel_rad, self.gz_m)
 
     def gz_at(self, heel_rad):
@@ -232,7 +232,7 @@ def _vanishing(fl: _Floater, curve: GZCurve, states) -> float | None:
     k0 = int(np.argmax(gz))
     for k in range(k0, len(gz) - 1):
         if gz[k] > 0 >= gz[k + 1]:
-            from scipy.optimize import brentq
+            from scipy.optimize import brentq  # noqa: PLC0415 scipy.optimize adds 0.1-0.15 s to every `import solvers.hull`; only the vanishing angle needs it
             st = states[k]
 
             def f(phi):

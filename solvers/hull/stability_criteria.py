@@ -39,6 +39,7 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 
 from ..errors import InputError
+from .stability import gz_curve
 
 DEG = math.pi / 180.0
 
@@ -228,8 +229,6 @@ def limiting_kg_m(mesh, draft_m: float, kg_lo_m: float, kg_hi_m: float, heel_rad
     (:func:`solvers.hull.stability.gz_curve`, 0-90 deg in 2.5 deg steps by
     default). Returns ``(kg_m, name of the criterion that limits it)``.
     Cost: about log2((hi - lo)/tol) GZ curves (10 for 1 m at 1 mm)."""
-    from .stability import gz_curve
-
     lo, hi = float(kg_lo_m), float(kg_hi_m)
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
         raise InputError("kg_hi_m", f"must be finite and above kg_lo_m, got {kg_lo_m!r}, {kg_hi_m!r}")

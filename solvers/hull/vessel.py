@@ -24,9 +24,11 @@ import numpy as np
 from ..errors import InputError, require_finite, require_positive_finite
 from ..jsonfile import read_json_object
 from ..validate import known_keys
+from .arrangement import deck_edge_from_mesh, parse_arrangement
 from .checks import MeshReport
 from .formats import UNITS_TO_M, read_mesh
 from .geometry import HullGeometry
+from .hydrostatics import hydrostatics
 from .mesh import Mesh
 
 CATALOGUE_DIR = Path(__file__).resolve().parent / "catalogue"
@@ -81,7 +83,6 @@ class Vessel:
     _upright: tuple | None = field(default=None, repr=False, compare=False)
 
     def hydrostatics(self, draft_m: float | None = None, kg_m: float | None = None, **kw):
-        from .hydrostatics import hydrostatics
         return hydrostatics(self.hull.mesh, self.draft_m if draft_m is None else draft_m,
                             kg_m=self.kg_m if kg_m is None else kg_m, **kw)
 
@@ -95,7 +96,6 @@ class Vessel:
         """Hydrostatics upright, even keel, at ``draft_m``, without KG (a
         copy each call). Computed once per hull mesh object and draught:
         :func:`load_vessel` already needs them for KM when GM or KG is given."""
-        from .hydrostatics import hydrostatics
         c = self._upright
         if c is None or c[0] is not self.hull.mesh or c[1] != self.draft_m:
             c = (self.hull.mesh, self.draft_m, hydrostatics(self.hull.mesh, self.draft_m))
@@ -229,7 +229,7 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
             raise InputError(key, "must be an object of published values")
     roll_damping = None
     if "roll_damping" in d:
-        from ..seakeeping.roll_damping import parse_roll_damping
+        from ..seakeeping.roll_damping import parse_roll_damping  # noqa: PLC0415 import cycle: solvers.seakeeping imports hull.vessel
         roll_damping = parse_roll_damping(d["roll_damping"])
     hull_def = d.get("hull")
     if not isinstance(hull_def, dict):
@@ -243,7 +243,7 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
         for k, v in (("lpp_m", lpp), ("beam_m", beam), ("draft_m", draft), ("depth_m", depth)):
             if v is not None and k not in params:
                 params[k] = v
-        from .parametric import build_parametric
+        from .parametric import build_parametric  # noqa: PLC0415 the parametric hull builders load scipy.optimize (0.1 s on every `import solvers.hull`); only a parametric vessel needs them
         hull_key = ("parametric", _definition_key(hull_def["parametric"], params))
         hull = _built(hull_key, lambda: build_parametric(hull_def["parametric"], params))
         beam = beam or hull.beam_m
@@ -283,7 +283,6 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
         raise InputError("hull", "must have either 'mesh' (a file) or 'parametric' (a hull family)")
     arrangement = None
     if "arrangement" in d:
-        from .arrangement import parse_arrangement
         given = [k for k in BULWARK_HULL_KEYS if k in hull_def]
         if given:
             raise InputError(f"hull.{given[0]}", "with an arrangement the bulwark and freeing ports are given per well "
@@ -292,7 +291,6 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
                              lambda: parse_arrangement(d["arrangement"], hull, draft, lpp))
         edge = hull.deck_edge_m
         if edge is None:
-            from .arrangement import deck_edge_from_mesh
             edge = deck_edge_from_mesh(hull.mesh, draft)
         meta = {k: v for k, v in hull.meta.items() if k not in ("freeing_ports", "well")}  # the hull's own bulwark: replaced
         hull = replace(hull, bulwark=None, freeing_ports=[], deck_edge_m=edge, meta=meta)
@@ -315,7 +313,6 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
     gm = None
     upright = None
     if kg is not None or gm_given is not None:
-        from .hydrostatics import hydrostatics
         upright = (hull.mesh, draft, hydrostatics(hull.mesh, draft))
         km = upright[2].km_m
         if kg is not None:
