@@ -42,10 +42,18 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, LimitError
+from ..hull.vessel import load_vessel
 from ..jsonfile import read_json_object
+from ..stats.campaign import json_safe
 from ..stats.extremes import HOURS_3_S
 from ..validate import known_keys, non_empty_list, number
-from .simulation import DEFAULT_DT_S
+from . import build_model
+from .model import check_documented_range, check_floats_upright
+from .roll_damping import parse_roll_damping
+from .run import MAX_DURATION_S, check_sea_state, model_deck_capacity_m3, run_realisation
+from .simulation import DEFAULT_DT_S, MAX_STEPS
+from .statistics import record_statistics
+from .version import engine_version
 
 KNOT_M_S = 1852.0 / 3600.0
 
@@ -168,8 +176,6 @@ class Campaign:
 # ---------------------------------------------------------------- validation
 
 def _sea_states(prefix: str, raw, duration_s: float) -> list[dict]:
-    from .run import check_sea_state
-
     out = []
     for i, s in enumerate(non_empty_list(prefix, raw, 500)):
         f = f"{prefix}[{i}]"
@@ -207,8 +213,6 @@ def _sea_states(prefix: str, raw, duration_s: float) -> list[dict]:
 
 
 def _vessel(raw):
-    from ..hull.vessel import load_vessel
-
     if not isinstance(raw, (str, dict)):
         raise InputError("vessel", "must be a catalogue name, a vessel file path or a vessel definition object")
     try:
@@ -253,11 +257,9 @@ def load_campaign(source: dict | str | Path) -> Campaign:
         if key not in d:
             raise InputError(key, "is required")
     vessel, v = _vessel(d["vessel"])
-    from .model import check_documented_range, check_floats_upright
 
     check_documented_range(v)
     speed_kn = number("speed_kn", d["speed_kn"], lo=0.0, hi=40.0)
-    from .run import MAX_DURATION_S
 
     duration_s = number("duration_s", d["duration_s"], lo=0.0, lo_open=True, hi=MAX_DURATION_S)
     seed = d["seed"]
@@ -338,7 +340,6 @@ def load_campaign(source: dict | str | Path) -> Campaign:
             raise InputError("options.hydrodynamics", "must be true or false")
         options["hydrodynamics"] = opts["hydrodynamics"]
     steps = duration_s / options["dt_s"]
-    from .simulation import MAX_STEPS
 
     if steps > MAX_STEPS:
         raise LimitError("options.dt_s", f"duration_s / dt_s = {steps:.0f} steps exceeds {MAX_STEPS}")
@@ -401,8 +402,6 @@ _MODEL_CACHE_SIZE = 8
 def _model_for(campaign: Campaign, kg_m: float, cache_dir=None):
     """The engine model of ``campaign`` at KG ``kg_m``, cached in this process
     by (vessel, KG, speed, options, headings)."""
-    from . import build_model
-
     o = campaign.options
     key = (json.dumps(campaign.vessel, sort_keys=True), float(kg_m), campaign.speed_kn,
            tuple(sorted(o.items())), campaign.headings_deg)
@@ -425,9 +424,6 @@ def _roll_damping_argument(option: str, vessel):
     if option == "vessel":
         return None
     if option == "ikeda":
-        from ..hull.vessel import load_vessel
-        from .roll_damping import parse_roll_damping
-
         own = parse_roll_damping(load_vessel(vessel).definition.get("roll_damping", "ikeda"))
         return own if own["method"] == "ikeda" else "ikeda"
     return option
@@ -453,10 +449,6 @@ def run_campaign_realisation(campaign: Campaign, cell_index: int, realisation_in
     ``on_result``: optional callable given the full-rate
     :class:`~solvers.seakeeping.simulation.SimulationResult` (e.g. to keep a
     time history for plots); it does not change the record."""
-    from ..stats.campaign import json_safe
-    from .run import model_deck_capacity_m3, run_realisation
-    from .statistics import record_statistics
-
     cell = campaign.cell(cell_index)
     seed = campaign.seed_for(cell_index, realisation_index)
     t0 = time.perf_counter()
@@ -471,7 +463,6 @@ def run_campaign_realisation(campaign: Campaign, cell_index: int, realisation_in
     stats = record_statistics(result, discard_s=RAMP_S, exposure_s=crit["exposure_s"], risk=crit["risk"],
                               deck_capacity_m3=model_deck_capacity_m3(model),
                               roll_damping=getattr(model, "roll_damping", None))
-    from .version import engine_version
 
     db = getattr(model, "hydrodb", None)
     rec = {"cell_index": cell.index, "realisation_index": int(realisation_index), "seed": seed,

@@ -43,6 +43,7 @@ import numpy as np
 from numba import njit
 
 from ..constants import G_M_S2, RHO_SEA_WATER_KG_M3
+from ..errors import InputError
 
 
 # No fastmath in these kernels: with reassociation the vectorised sums depend on
@@ -868,8 +869,6 @@ class WaveField:
             self._setup_expansion(np.zeros(1))
             return
         if np.isfinite(realisation.depth_m):
-            from ..errors import InputError
-
             raise InputError("waves.depth_m", "the time-domain engine supports deep water only for now")
         k = np.asarray(realisation.wavenumber_rad_m, dtype=float)
         b = np.asarray(realisation.direction_rad, dtype=float)

@@ -190,7 +190,7 @@ def import_capytaine():
     root logger, its logger at WARNING (see the module docstring)."""
     root = logging.getLogger()
     before, level = list(root.handlers), root.level
-    import capytaine as cpt
+    import capytaine as cpt  # noqa: PLC0415 heavy (seconds) and only for a new hydro database; its logging set-up is undone here
 
     for h in root.handlers[:]:
         if h not in before:
@@ -290,7 +290,7 @@ def _load_valid(path: Path, key: str) -> HydroDatabase | None:
 
 
 def _solve(mesh, omega, headings, center, rho, depth, key, n_threads) -> HydroDatabase:
-    import xarray as xr
+    import xarray as xr  # noqa: PLC0415 heavy (pandas); only a capytaine solve needs it
 
     cpt = import_capytaine()
     hull = to_capytaine_mesh(mesh)

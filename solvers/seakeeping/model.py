@@ -28,13 +28,29 @@ What is taken from where (all documented defaults can be overridden):
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from ..constants import G_M_S2, RHO_SEA_WATER_KG_M3
 from ..errors import InputError, require_finite
+from ..hull.panelling import panel_hull, panel_wetted_hull
+from ..hull.stability import gz_curve
+from ..hull.vessel import Vessel, load_vessel
 from .froude_krylov import FroudeKrylov, WaveField
+from .hydrodb import compute_hydrodb
+from .radiation import fit_radiation_cached
 from .rigid_body import MassProperties
+from .roll_damping import (
+    IkedaHull,
+    RollDamping,
+    critical_fraction_damping,
+    decay_damping,
+    ikeda_roll_damping,
+    midship_section_area_m2,
+    parse_roll_damping,
+)
 from .simulation import CourseKeeping, SeakeepingModel
 from .water_on_deck import DeckModel, bulwark_openings
 
@@ -73,8 +89,6 @@ SYMMETRIC_DOFS = (0, 2, 4)  # surge, heave, pitch; sway, roll and yaw are antisy
 
 
 def _port_starboard_symmetric(mesh, rel_tol: float = 1e-6) -> bool:
-    from scipy.spatial import cKDTree
-
     v = mesh.vertices
     scale = float(np.ptp(v, axis=0).max())
     mirrored = v * np.array([1.0, -1.0, 1.0])
@@ -87,8 +101,6 @@ def symmetrised(db):
     between symmetric and antisymmetric modes set to exactly zero (they are
     zero by symmetry; the BEM leaves round-off there that the radiation fit
     would otherwise model). Diffraction is left as computed."""
-    from dataclasses import replace
-
     mask = np.ones((6, 6), dtype=bool)
     for i in range(6):
         for j in range(6):
@@ -108,10 +120,6 @@ def build_model(vessel, kg_m: float | None = None, speed_m_s: float = 0.0, *, hu
     """A seakeeping model of ``vessel`` (a :class:`solvers.hull.vessel.Vessel`,
     a catalogue name, path or definition dict) at KG ``kg_m`` (m above keel;
     default the vessel's) and mean speed ``speed_m_s``."""
-    from ..hull.panelling import panel_hull, panel_wetted_hull
-    from ..hull.stability import gz_curve
-    from ..hull.vessel import Vessel, load_vessel
-
     v = vessel if isinstance(vessel, Vessel) else load_vessel(vessel)
     kg = v.kg_m if kg_m is None else require_finite("kg_m", kg_m)
     if kg is None:
@@ -183,9 +191,6 @@ def build_model(vessel, kg_m: float | None = None, speed_m_s: float = 0.0, *, hu
 
     a_inf = radiation = db = None
     if hydrodynamics:
-        from .hydrodb import compute_hydrodb
-        from .radiation import fit_radiation_cached
-
         wet = panel_wetted_hull(hull.mesh, T, n_panels=wetted_panels)
         size = float(np.sqrt(np.median(wet.areas)))
         omega_max = math.sqrt(2 * math.pi * G_M_S2 / (6.0 * size))  # six panels per wavelength
@@ -217,8 +222,6 @@ def _arranged_panels(arr, hull, draft_m: float, hull_panels: int):
     the weathertight blocks, plus the sides and top of the blocks that count as weathertight
     (the same as in the GZ curve); deck outside every well and every block stays in the shell
     (water there acts at once and drains: no bulwark holds it)."""
-    from ..hull.panelling import panel_hull
-
     bulwarks = [w.bulwark for w in arr.wells if w.bulwark.height_m > 0]
     panels = panel_hull(hull.mesh, n_panels=hull_panels, bulwark=bulwarks or None, deck_edge_m=hull.deck_edge_m)
     deck = _deck_mask(panels, draft_m)
@@ -251,8 +254,6 @@ def ikeda_hull(vessel, kg_m: float):
     ``kg_m``: C_b from the displaced volume at the design draught, C_m from
     the hull's midship section, OG = T - KG (positive downward), bilge keels
     from the vessel file's ``roll_damping.bilge_keels``."""
-    from .roll_damping import IkedaHull, midship_section_area_m2, parse_roll_damping
-
     L, B, T = vessel.lpp_m, vessel.beam_m, vessel.draft_m
     volume = vessel.upright_hydrostatics().displacement_m3
     cm = midship_section_area_m2(vessel.hull.mesh, T) / (B * T)
@@ -266,14 +267,6 @@ def model_roll_damping(vessel, roll_damping, mass, kg_m: float, gm_m: float, db,
     (see the module docstring for the order of precedence). The natural roll
     frequency uses the roll added inertia of the BEM at that frequency
     (fixed-point iteration) or none without hydrodynamics."""
-    from .roll_damping import (
-        RollDamping,
-        critical_fraction_damping,
-        decay_damping,
-        ikeda_roll_damping,
-        parse_roll_damping,
-    )
-
     i44 = mass.inertia_kg_m2[0, 0]
     c44 = mass.mass_kg * G_M_S2 * gm_m
     inertia_inf = inertia = i44 if db is None else i44 + db.added_mass_inf[3, 3]
@@ -302,7 +295,6 @@ def model_roll_damping(vessel, roll_damping, mass, kg_m: float, gm_m: float, db,
                           warnings=["GM <= 0: no natural roll frequency, no Ikeda damping"])
     else:
         if roll_damping is not None and spec.get("bilge_keels"):
-            from dataclasses import replace
             hull = replace(ikeda_hull(vessel, kg_m), bilge_keel_length_m=spec["bilge_keels"]["length_m"],
                            bilge_keel_breadth_m=spec["bilge_keels"]["breadth_m"])
         else:

@@ -37,12 +37,20 @@ time in s, frequencies in rad/s.
 """
 from __future__ import annotations
 
+import hashlib
+import inspect
+import json
+import zipfile
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
+from scipy.interpolate import PchipInterpolator
 from scipy.linalg import expm
 
 from ..errors import InputError
+from .hydrodb import publish_npz
+from .version import model_cache_version
 
 
 def retardation_functions(omega_rad_s, damping, t_s, tail_power: float | None = 3.0) -> np.ndarray:
@@ -58,8 +66,6 @@ def retardation_functions(omega_rad_s, damping, t_s, tail_power: float | None = 
     on the table's own coarse step the quadrature aliases badly once
     dw * t approaches pi.
     """
-    from scipy.interpolate import PchipInterpolator
-
     w = np.asarray(omega_rad_s, dtype=float)
     b = np.asarray(damping, dtype=float)
     if w[0] > 0:
@@ -307,10 +313,6 @@ RADIATION_CACHE_VERSION = 1
 def radiation_key(omega_rad_s, added_mass, damping, added_mass_inf, **fit_parameters) -> str:
     """Hash of the exact bits of the table and of every parameter of :func:`fit_radiation`
     (defaults filled in)."""
-    import hashlib
-    import inspect
-    import json
-
     bound = inspect.signature(fit_radiation).bind(omega_rad_s, added_mass, damping, added_mass_inf, **fit_parameters)
     bound.apply_defaults()
     h = hashlib.sha256()
@@ -319,7 +321,6 @@ def radiation_key(omega_rad_s, added_mass, damping, added_mass_inf, **fit_parame
     params = {k: (None if v is None else float(v)) for k, v in bound.arguments.items()
               if k not in ("omega_rad_s", "added_mass", "damping", "added_mass_inf")}
     params["version"] = RADIATION_CACHE_VERSION
-    from .version import model_cache_version
 
     params["engine"] = model_cache_version()  # another fitting code or library: fitted again
     h.update(json.dumps(params, sort_keys=True).encode())
@@ -344,8 +345,6 @@ def _model_arrays(model: RadiationModel, key: str) -> dict:
 
 def _load_model(path, key: str) -> RadiationModel | None:
     """The cached fit at ``path`` if it is there, readable and of ``key``."""
-    import zipfile
-
     try:
         with np.load(path, allow_pickle=False) as d:
             if int(d["version"]) != RADIATION_CACHE_VERSION or str(d["key"]) != key:
@@ -374,9 +373,6 @@ def fit_radiation_cached(omega_rad_s, added_mass, damping, added_mass_inf, *, ca
     bits whatever their thread count or memory layout."""
     if cache_dir is None:
         return fit_radiation(omega_rad_s, added_mass, damping, added_mass_inf, **fit_parameters)
-    from pathlib import Path
-
-    from .hydrodb import publish_npz
 
     key = radiation_key(omega_rad_s, added_mass, damping, added_mass_inf, **fit_parameters)
     path = Path(cache_dir) / f"radiation-{key[:32]}.npz"

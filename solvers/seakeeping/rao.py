@@ -23,6 +23,7 @@ import math
 import numpy as np
 
 from ..errors import InputError, require_positive_finite
+from ..waves import WaveRealisation
 from .froude_krylov import WaveField
 from .rigid_body import rotation_matrix
 from .simulation import SeakeepingModel, simulate
@@ -53,8 +54,6 @@ def restoring_matrix(model: SeakeepingModel, step_m: float = 1e-3, step_rad: flo
 
 
 def _regular_wave(omega: float, heading: float, amplitude: float):
-    from ..waves import WaveRealisation
-
     return WaveRealisation([amplitude], [omega], [heading], [0.0])
 
 

@@ -9,7 +9,10 @@ import math
 import time
 
 from ..errors import InputError, require_finite, require_positive_finite
-from .simulation import DEFAULT_DT_S
+from ..waves import ITTCSpectrum, realise
+from .simulation import DEFAULT_DT_S, simulate
+from .statistics import record_statistics
+from .water_on_deck import deck_capacity_m3
 
 # Significant steepness Hs / (1.56 Tz^2) = Hs / lambda_z beyond which an
 # irregular sea breaks: DNV-RP-C205 (2010) 3.5.5.4 limits the peak steepness
@@ -35,8 +38,6 @@ def model_deck_capacity_m3(model) -> float | None:
     (:func:`solvers.seakeeping.water_on_deck.deck_capacity_m3`), or None for
     a model without a water-on-deck model (a hull with no bulwark); with
     several wells the sum of their capacities (each well spills on its own)."""
-    from .water_on_deck import deck_capacity_m3
-
     wells = getattr(model, "wells", ())
     return None if not wells else float(sum(deck_capacity_m3(w) for w in wells))
 
@@ -55,10 +56,6 @@ def run_realisation(model, *, hs_m: float, tz_s: float, heading_rad: float, dura
     says why). The statistics carry the model's ``deck_capacity_m3`` and
     ``vm_exceeds_deck_capacity`` (:func:`model_deck_capacity_m3`) and its
     ``roll_damping`` (when the model was built by ``build_model``)."""
-    from ..waves import ITTCSpectrum, realise
-    from .simulation import simulate
-    from .statistics import record_statistics
-
     hs, tz = check_sea_state(hs_m, tz_s)
     beta = require_finite("heading_rad", heading_rad)
     dur = require_positive_finite("duration_s", duration_s)

@@ -54,6 +54,7 @@ from .froude_krylov import (
     _elevation_expansion,
     _elevation_from_row,
     _fk_kernel_expansion,
+    row_cache,
 )
 from .water_on_deck import _deck_rate_and_loads, _place
 
@@ -198,8 +199,6 @@ def ship_arrays(model, mass_fixed, weight_z: float) -> ShipArrays:
 
 def work_arrays(model, waves) -> WorkArrays:
     """Work arrays of one run; a fresh row-0 cache (its key NaN)."""
-    from .froude_krylov import row_cache
-
     n = model.hull.corners_body.shape[0]
     span = float(np.max(np.linalg.norm(model.hull.centre_body, axis=1))) if n else 0.0
     return WorkArrays(np.empty((n, 4, 3)), np.empty((n, 2, 10)), np.zeros(n), np.zeros(n), np.zeros(3), np.zeros(3),
