@@ -45,11 +45,14 @@ from typing import NamedTuple
 import numba
 import numpy as np
 from numba import njit, prange
+from scipy.sparse import coo_matrix, csr_matrix, diags
 from scipy.spatial import cKDTree
 
 from ..constants import RHO_SEA_WATER_KG_M3
 from ..errors import InputError, LimitError
 from ..hull.mesh import Mesh
+from ..hull.panelling import CLOSURE_TOL, check_closed
+from .canal import RectangularCanal
 from .far_walls import aca as _aca
 from .far_walls import far_wall_blocks, periodic_wall_low_rank
 from .green import (
@@ -293,7 +296,6 @@ def check_wetted_mesh(mesh: Mesh, field: str = "mesh", unbounded: bool = False,
         scale = float(np.ptp(mesh.vertices, axis=0).max())
         if zmax > 1e-6 * scale:
             raise InputError(field, "must be the wetted part in the water frame (all panels below z = 0)")
-    from ..hull.panelling import CLOSURE_TOL, check_closed
 
     check_closed(mesh, field, CLOSURE_TOL if closure_tol is None else float(closure_tol))
     return mesh
@@ -538,8 +540,6 @@ class EdgeGradient:
     (docs/validation/lifting.md, section 6). ``apply(values)``: (n, 3)."""
 
     def __init__(self, mesh: Mesh, cut_pairs=()):
-        from scipy.sparse import coo_matrix
-
         V, F = mesh.vertices, np.asarray(mesh.faces, dtype=np.int64)
         nrm, area = mesh.normals, mesh.areas
         n = len(F)
@@ -610,15 +610,12 @@ class SurfaceGradient:
         rows, cols, vals, degenerate = _ls_stencils(np.ascontiguousarray(c), np.ascontiguousarray(nrm), np.ascontiguousarray(cc),
                                         np.ascontiguousarray(nn), owner.astype(np.int64),
                                         np.ascontiguousarray(idx, dtype=np.int64), int(k), self.quadratic)
-        from scipy.sparse import csr_matrix
 
         self.operator = csr_matrix((vals, (rows, cols)), shape=(3 * n, n))
         #: panels whose stencil does not span the tangent plane even with every
         #: candidate (a row of slivers, a singular fit): they take the edge gradient
         self.degenerate = np.nonzero(degenerate)[0]
         if len(self.degenerate) and self._has_edges(mesh):
-            from scipy.sparse import diags
-
             pick = np.zeros(3 * n)
             pick[(3 * self.degenerate[:, None] + np.arange(3)).ravel()] = 1.0
             self.operator = (self.operator + diags(pick) @ EdgeGradient(mesh).operator).tocsr()
@@ -687,8 +684,6 @@ class DoubleBodySolver:
     wall images (see :meth:`solve`)."""
 
     def __init__(self, mesh: Mesh, canal=None, unbounded: bool = False, far_ratio: float = FAR_RATIO):
-        from .canal import RectangularCanal
-
         self.unbounded = bool(unbounded)
         self.mesh = check_wetted_mesh(mesh, unbounded=self.unbounded)
         if canal is None:

@@ -26,14 +26,21 @@ derivation, validity and validation.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..constants import G_M_S2, RHO_SEA_WATER_KG_M3
 from ..errors import InputError
+from ..hull.clip import clip_below
+from ..hull.hydrostatics import to_water_frame
+from ..hull.mesh import Mesh
+from ..hull.panelling import panel_wetted_hull
 from .canal import RectangularCanal, SectionCanal
+from .double_body import DoubleBodySolver
 from .hydraulics import schijf_critical_speed_m_s
+from .panelled_canal import PanelledCanalSolver
 from .shallow_water import ChokedFlowError, ShallowWaterFlow, ShallowWaterGrid, ShallowWaterSolver
 from .squat import ShipParticulars, sinkage_trim
 
@@ -67,7 +74,7 @@ def _section(canal) -> tuple[float, float, float, float, object]:
 
 def midship_area_m2(hull_mesh, draft_m: float, lpp_m: float) -> float:
     """Largest immersed sectional area of the hull upright at ``draft_m`` (m^2)."""
-    from .slender_body import sectional_curves
+    from .slender_body import sectional_curves  # noqa: PLC0415 slender_body builds its numba ufuncs at import (0.2 s); only the midship area needs it
 
     return float(np.max(sectional_curves(hull_mesh, draft_m, lpp_m, n_stations=101).area_m2))
 
@@ -166,11 +173,6 @@ class FreeSurfaceSquatSolver:
 
     # --- one attitude -----------------------------------------------------------------------
     def _meshes(self, sinkage_m: float, trim_rad: float):
-        from ..hull.clip import clip_below
-        from ..hull.hydrostatics import to_water_frame
-        from ..hull.mesh import Mesh
-        from ..hull.panelling import panel_wetted_hull
-
         T = self.draft_m + sinkage_m
         panels = panel_wetted_hull(self.hull_mesh, T, n_panels=self.n_panels, trim_rad=trim_rad)
         wm = Mesh(to_water_frame(self.hull_mesh.vertices, T, 0.0, trim_rad), self.hull_mesh.faces, self.hull_mesh.name)
@@ -179,12 +181,8 @@ class FreeSurfaceSquatSolver:
 
     def _double_body_forces(self, panels, offset_m: float) -> np.ndarray:
         if isinstance(self.canal, RectangularCanal):
-            from .double_body import DoubleBodySolver
-
             solver = DoubleBodySolver(panels, self.canal)
         else:
-            from .panelled_canal import PanelledCanalSolver
-
             solver = PanelledCanalSolver(panels, self.canal)
         sol = solver.solve(offset_m=offset_m, speed_m_s=1.0)
         self.n_unknowns = int(solver.n_unknowns)
@@ -192,8 +190,6 @@ class FreeSurfaceSquatSolver:
 
     def forces_at(self, offset_m: float, speed_m_s: float, sinkage_m: float, trim_rad: float):
         """Composite forces at one attitude: (total, double-body part, free-surface part, flow)."""
-        import time
-
         U = float(speed_m_s)
         t0 = time.perf_counter()
         panels, fine = self._meshes(sinkage_m, trim_rad)

@@ -41,14 +41,19 @@ from collections import defaultdict
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial import cKDTree
 
-from ..constants import RHO_SEA_WATER_KG_M3
+from ..constants import G_M_S2, RHO_SEA_WATER_KG_M3
 from ..errors import InputError, require_finite, require_positive_finite
 from ..hull.mesh import Mesh
+from ..hull.panelling import MESH_DENSITIES, panel_wetted_hull
+from .canal import RectangularCanal
 from .cross_flow import LateralProfile, cross_flow_forces
-from .double_body import DoubleBodySolver, EdgeGradient, FlowSolution, check_wetted_mesh
+from .double_body import DoubleBodySolver, EdgeGradient, FlowSolution, _assemble, check_wetted_mesh, panel_set
 from .green import GreenKind, near_image_maps
 from .kernels import panel_arrays
+from .speeds import at_speeds, check_below_limit
+from .squat import squat_from_forces
 
 #: Largest |drift| the lifting potential model is used for: linear Kutta
 #: condition, wake along the inflow and no cross-flow separation.
@@ -232,8 +237,6 @@ def _mirror_map(mesh: Mesh) -> np.ndarray | None:
     """Index of each panel's port/starboard mirror (y -> -y) of an unturned
     mesh, or None if it is not symmetric (as
     :attr:`~solvers.squat.double_body.DoubleBodySolver.mirror_map`)."""
-    from scipy.spatial import cKDTree
-
     P, tri, C, N, A, SZ = panel_arrays(mesh)
     flip = np.array([1.0, -1.0, 1.0])
     d, j = cKDTree(C).query(C * flip)
@@ -395,8 +398,6 @@ class LiftingSolver:
     def _wake_columns(self, maps: np.ndarray, part: int, offset_m: float, wall_near: bool) -> np.ndarray:
         """(n, m): dipole influence of every wake strip on the hull
         centroids for one share of the images (as the hull's own blocks)."""
-        from .double_body import _assemble, panel_set
-
         db = self.double_body
         fx = np.ascontiguousarray(db._arrays[2])
         n, nw = len(fx), len(self._wake_arrays[2])
@@ -476,8 +477,7 @@ def run_lifting_study(vessel, canal, offsets_m, drift_deg: float = 0.0, speed_m_
                       progress=None, *, rho_kg_m3: float = RHO_SEA_WATER_KG_M3, g_m_s2: float | None = None) -> dict:
     """:func:`solvers.squat.study.run_squat_study` with ``method="lifting"``:
     squat, side force and yaw moment with the Kutta wake at ``drift_deg``."""
-    from ..constants import G_M_S2
-    from .study import run_squat_study
+    from .study import run_squat_study  # noqa: PLC0415 import cycle: solvers.squat.study imports solvers.squat.lifting
 
     return run_squat_study(vessel, canal, offsets_m, speed_m_s, gm_m, required_ukc_m, mesh, progress,
                            rho_kg_m3=rho_kg_m3, g_m_s2=G_M_S2 if g_m_s2 is None else g_m_s2, method="lifting",
@@ -500,8 +500,6 @@ def check_lifting_canal(canal, offsets, ship, drift_deg: float) -> None:
     """The lifting method's refusals of the canal before any panelling: a rectangular canal
     (:class:`~solvers.squat.canal.RectangularCanal`), and at every offset the drifted hull's
     half-width (L |sin b| + B cos b)/2 clear of the walls. InputError on ``canal`` or ``offsets_m[i]``."""
-    from .canal import RectangularCanal
-
     if not isinstance(canal, RectangularCanal):
         raise InputError("canal", "the lifting method needs a rectangular canal (width_m, depth_m)")
     beta = math.radians(drift_deg)
@@ -516,8 +514,6 @@ def check_lifting_hull(v, mesh: str) -> TrailingEdge:
     """The trailing edge of vessel ``v``'s wetted hull panelled at ``mesh`` as the lifting study
     finds it (:func:`find_trailing_edge`), without solving: the study's refusal of a hull
     that has none, before any solve (tens of ms). InputError on ``vessel``."""
-    from ..hull.panelling import MESH_DENSITIES, panel_wetted_hull
-
     wet = check_wetted_mesh(panel_wetted_hull(v.hull.mesh, v.draft_m, n_panels=MESH_DENSITIES[mesh]))
     return find_trailing_edge(wet, v.name, BOSS_LENGTH_LPP * float(np.ptp(wet.vertices[:, 0])))
 
@@ -538,10 +534,6 @@ def lifting_study(v, canal, offsets, ship, speed: float, speeds: list[float], dr
     ``Y_prime_total``, ``N_prime_total``; with ``speeds`` each result's
     ``at_speeds`` scaled by U^2 as the double body's
     (:func:`solvers.squat.speeds.at_speeds`)."""
-    from ..hull.panelling import MESH_DENSITIES, panel_wetted_hull
-    from .speeds import at_speeds, check_below_limit
-    from .squat import squat_from_forces
-
     check_lifting_canal(canal, offsets, ship, drift_deg)
     critical, limit = limits
     if not speed < limit:

@@ -49,6 +49,8 @@ from numba import vectorize
 
 from ..constants import G_M_S2, RHO_SEA_WATER_KG_M3
 from ..errors import InputError, require_finite, require_positive_finite
+from ..hull.clip import chain_segments, plane_section
+from ..hull.hydrostatics import clip_at_waterline
 from .green import _ln_ratio, _ln_sinh2
 from .squat import checked_depth_froude, sinkage_trim
 
@@ -148,9 +150,6 @@ def sectional_curves(hull_mesh, draft_m: float, lpp_m: float, n_stations: int = 
     Each section chain is closed along the waterline (exact: the lid is
     flat); B(x) is the breadth spanned by the chains' waterline ends.
     A submerged loop (bulb ahead of the stem) adds area but no breadth."""
-    from ..hull.clip import chain_segments, plane_section
-    from ..hull.hydrostatics import clip_at_waterline
-
     draft_m = require_positive_finite("draft_m", draft_m)
     lpp_m = require_positive_finite("lpp_m", lpp_m)
     if not isinstance(n_stations, (int, np.integer)) or not 3 <= n_stations <= MAX_STATIONS:

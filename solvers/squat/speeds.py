@@ -14,6 +14,7 @@ number below :data:`~solvers.squat.squat.MAX_DEPTH_FROUDE`.
 from __future__ import annotations
 
 from ..errors import InputError, require_positive_finite
+from .shallow_water import ChokedFlowError
 from .squat import shallow_water_factor, squat_at_speed, squat_from_forces
 
 #: Longest ``speeds_m_s`` list of a double-body study (each speed is a few microseconds; the bound keeps answers small).
@@ -95,8 +96,6 @@ def free_surface_at_speeds(solver, offset_m: float, speeds_m_s: list[float], bed
     (a :class:`~solvers.squat.free_surface.FreeSurfaceSquatSolver`) at ``offset_m``. Each solve
     starts from the previous speed's converged (sinkage m, trim rad), scaled by the square of the
     speed ratio; the first from ``start`` at ``start_speed_m_s`` (the offset's own solve)."""
-    from .shallow_water import ChokedFlowError
-
     rows = []
     u_prev, (s, t) = float(start_speed_m_s), start
     for i, u in enumerate(speeds_m_s):

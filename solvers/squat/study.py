@@ -15,7 +15,14 @@ import numpy as np
 
 from ..constants import G_M_S2, RHO_SEA_WATER_KG_M3
 from ..errors import InputError, require_finite, require_positive_finite
+from ..hull.panelling import MESH_DENSITIES, panel_wetted_hull
+from ..hull.vessel import Vessel, load_vessel
 from .canal import RectangularCanal, check_offset, make_canal
+from .double_body import DoubleBodySolver
+from .free_surface import FreeSurfaceSquatSolver, section_limits
+from .lifting import WAKE_LENGTH_LPP, check_drift, lifting_study
+from .panelled_canal import PanelledCanalSolver
+from .shallow_water import ChokedFlowError, ShallowWaterGrid
 from .speeds import at_speeds, check_below_limit, check_free_surface_speeds, check_speeds, free_surface_at_speeds
 from .squat import ShipParticulars, shallow_water_factor, squat_at_speed, squat_from_forces
 
@@ -32,8 +39,6 @@ WALL_MARGIN_BEAM_FRACTION = 0.25
 
 
 def _vessel(vessel):
-    from ..hull.vessel import Vessel, load_vessel
-
     if isinstance(vessel, Vessel):
         return vessel
     return load_vessel(vessel)
@@ -56,8 +61,6 @@ def _offsets(offsets_m) -> list[float]:
 def prepare(vessel, canal, offsets_m, speed_m_s, gm_m, required_ukc_m, mesh, method="double_body", speeds_m_s=None):
     """Validate every input (the section's speed limit, which needs the hull's midship area, is
     checked by the study); returns (vessel, canal, offsets, ship particulars, speed)."""
-    from ..hull.panelling import MESH_DENSITIES
-
     if method not in METHODS:
         raise InputError("method", f"must be one of {', '.join(METHODS)}, got {method!r}")
     speed = require_positive_finite("speed_m_s", speed_m_s)
@@ -170,8 +173,6 @@ def run_squat_study(vessel, canal, offsets_m, speed_m_s=1.0, gm_m=None, required
         out = _free_surface_study(v, canal, offsets, ship, speed, speeds, required_ukc_m, mesh, progress,
                                   free_surface, rho_kg_m3, g_m_s2)
     elif method == "lifting":
-        from .lifting import WAKE_LENGTH_LPP, check_drift, lifting_study
-
         drift, wake = check_drift(drift_deg, WAKE_LENGTH_LPP if wake_length_lpp is None else wake_length_lpp)
         out = lifting_study(v, canal, offsets, ship, speed, speeds, drift, wake, required_ukc_m, mesh, progress,
                             _limits(v, canal, ship, g_m_s2), rho_kg_m3, g_m_s2)
@@ -205,27 +206,20 @@ def _finite_or_none(x: float) -> float | None:
 
 def _limits(v, canal, ship, g_m_s2) -> tuple[float, float]:
     """(critical Schijf speed, speed limit), m/s; inf where unbounded."""
-    from .free_surface import section_limits
-
     return section_limits(v.hull.mesh, ship, canal, g_m_s2)
 
 
 def _double_body_study(v, canal, offsets, ship, speed, speeds, required_ukc_m, mesh, progress, include_panels,
                        rho_kg_m3, g_m_s2) -> dict:
-    from ..hull.panelling import MESH_DENSITIES, panel_wetted_hull
-
     t = time.perf_counter()
     wet = panel_wetted_hull(v.hull.mesh, v.draft_m, n_panels=MESH_DENSITIES[mesh])
     timings = {"panelling": time.perf_counter() - t}
-    from .double_body import DoubleBodySolver
 
     if isinstance(canal, RectangularCanal):
         solver = DoubleBodySolver(wet, canal)
         description = "double-body Morino, canal by image Green function (hull panelled only)"
         depth_fr = canal.depth_m
     else:
-        from .panelled_canal import PanelledCanalSolver
-
         solver = PanelledCanalSolver(wet, canal)
         description = "double-body Morino, canal bed and banks panelled (sources)"
         depth_fr = canal.depth_for_froude_m
@@ -278,10 +272,6 @@ def _double_body_study(v, canal, offsets, ship, speed, speeds, required_ukc_m, m
 
 def _free_surface_study(v, canal, offsets, ship, speed, speeds, required_ukc_m, mesh, progress, grid_spec,
                         rho_kg_m3, g_m_s2) -> dict:
-    from ..hull.panelling import MESH_DENSITIES
-    from .free_surface import FreeSurfaceSquatSolver
-    from .shallow_water import ChokedFlowError, ShallowWaterGrid
-
     grid = _grid(grid_spec, ShallowWaterGrid)
     solver = FreeSurfaceSquatSolver(v.hull.mesh, v.draft_m, ship, canal, MESH_DENSITIES[mesh], grid, rho_kg_m3, g_m_s2)
     solver.check_speed(speed)
@@ -345,8 +335,6 @@ def _free_surface_allowable(solver, r, y: float, static_clearance_m: float, requ
     log s_max(log U), the local exponent from the last two speeds (2 at
     first: s_max ~ U^2), nudged inside the bracket to close it. Sets the
     allowable fields of ``r``."""
-    from .shallow_water import ChokedFlowError
-
     sh = solver.ship
     margin = static_clearance_m - required_ukc_m
     top = solver.speed_limit_m_s * (1.0 - 1e-6)
