@@ -31,6 +31,7 @@ import io
 import math
 
 import numpy as np
+from scipy import stats
 
 from solvers.errors import InputError
 
@@ -77,8 +78,6 @@ def _pooled_extreme(records, m0_key, n_key, exposure_s, risk, confidence, seed, 
 def _vm_delta_interval(fit, n_o, confidence):
     """Delta-method interval of V_m = eta (ln n_o)^(1/xi) from the fit's
     asymptotic covariance (lower clipped at 0)."""
-    from scipy import stats
-
     ln_n = math.log(n_o)
     vm = fit.eta * ln_n ** (1.0 / fit.xi)
     grad = np.array([ln_n ** (1.0 / fit.xi), -vm * math.log(ln_n) / fit.xi ** 2])

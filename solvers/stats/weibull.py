@@ -51,7 +51,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import optimize
+from scipy import optimize, stats
 
 from solvers.errors import InputError, require_finite
 
@@ -266,8 +266,6 @@ def capacity_bound(vm_m3: float | None, deck_capacity_m3: float | None) -> tuple
 
 def goodness_of_fit(fit: WeibullFit, maxima) -> dict:
     """``ks_distance``, ``ks_p_value`` and ``r2_density`` of ``fit`` on ``maxima`` (module docstring)."""
-    from scipy import stats
-
     x = _samples(maxima)
     ks = stats.kstest(x, fit.cdf)
     edges = np.linspace(0.0, x.max(), rice_bin_count(x.size) + 1)

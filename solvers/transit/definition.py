@@ -23,6 +23,9 @@ import numpy as np
 
 from ..constants import RHO_SEA_WATER_KG_M3
 from ..errors import InputError, require_finite, require_positive_finite
+from ..hull.vessel import load_vessel
+from ..jsonfile import read_json_object
+from ..squat.canal import RectangularCanal, make_canal
 from .tide import HarmonicTide, TideSeries
 
 MAX_LEGS = 200
@@ -239,8 +242,6 @@ def _waves(d, p: str) -> Waves | None:
 
 def _bed_depth(canal, offset_m: float, beam_m: float, p: str) -> float:
     """Shallowest bed under the hull at the offset (m below chart datum); the hull must fit."""
-    from ..squat.canal import RectangularCanal
-
     if isinstance(canal, RectangularCanal):
         if abs(offset_m) + 0.5 * beam_m >= 0.5 * canal.width_m:
             raise InputError(p + ".offset_m", f"offset {offset_m:g} m puts the hull side into the canal wall")
@@ -300,8 +301,6 @@ def _read(source) -> dict:
     if isinstance(source, dict):
         return source
     if isinstance(source, (str, Path)) and not str(source).lstrip().startswith("{"):
-        from ..jsonfile import read_json_object
-
         return read_json_object(Path(source), "transit", MAX_DEFINITION_BYTES, "transit")
     try:
         d = json.loads(source)
@@ -314,9 +313,6 @@ def _read(source) -> dict:
 
 def load_transit(source) -> Transit:
     """A :class:`Transit` from a file path, a JSON string or a dict (docs/transits.md)."""
-    from ..hull.vessel import load_vessel
-    from ..squat.canal import make_canal
-
     d = _obj(_read(source), "", TOP_KEYS)
     vessel_spec = _req(d, "vessel", "")
     if not isinstance(vessel_spec, (str, dict)):

@@ -40,6 +40,8 @@ from pathlib import Path
 import numpy as np
 
 from ..constants import G_M_S2
+from ..seakeeping.hydrodb import import_capytaine, publish_npz, to_capytaine_mesh
+from ..waves import CosineSpreading, wavenumber_rad_m
 
 HYDRO_CACHE_VERSION = 1
 DOFS = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
@@ -122,8 +124,6 @@ def hydro_coefficients(mesh, depth_m: float, omega_rad_s, headings_rad, cog_m, r
     """Capytaine's A (nw, 6, 6), B (nw, 6, 6) and excitation (nw, nb, 6) complex
     (Froude-Krylov + diffraction, per unit wave amplitude) at ``depth_m`` (inf: deep),
     read from ``cache_dir`` (``transit-hydro-<key>.npz``) when solved before."""
-    from ..seakeeping.hydrodb import publish_npz
-
     omega = np.asarray(omega_rad_s, dtype=float)
     heads = np.asarray(headings_rad, dtype=float)
     key = hydro_key(mesh, depth_m, omega, heads, cog_m, rho_kg_m3)
@@ -143,9 +143,7 @@ def hydro_coefficients(mesh, depth_m: float, omega_rad_s, headings_rad, cog_m, r
 
 
 def _solve(mesh, depth, omega, heads, cog, rho, n_threads) -> dict:
-    import xarray as xr
-
-    from ..seakeeping.hydrodb import import_capytaine, to_capytaine_mesh
+    import xarray as xr  # noqa: PLC0415 heavy (pandas); only a capytaine solve needs it
 
     cpt = import_capytaine()
     hull = to_capytaine_mesh(mesh)
@@ -191,8 +189,6 @@ def motion_rao(coeffs: dict, body: RigidBody, omega_rad_s, headings_rad, speed_m
     """Complex motions xi (nw, nb, 6) per unit wave amplitude at wave frequencies
     ``omega_rad_s`` (inside the table) and the table's headings, with the encounter
     frequencies w_e (nw, nb)."""
-    from ..waves import wavenumber_rad_m
-
     w = np.asarray(omega_rad_s, dtype=float)
     wt, heads = coeffs["omega_rad_s"], coeffs["headings_rad"]
     k = wavenumber_rad_m(w, depth_m, g_m_s2)
@@ -239,7 +235,6 @@ def heading_weights(headings_rad: np.ndarray, mean_rad: float, spreading_s: floa
         wts[i0] += 1 - f
         wts[(i0 + 1) % nb] += f
         return wts
-    from ..waves import CosineSpreading
 
     d = CosineSpreading(spreading_s).density_per_rad(headings_rad - mean_rad)
     if d.sum() <= 0:

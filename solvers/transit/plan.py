@@ -41,11 +41,18 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 
+from ..constants import G_M_S2
 from ..errors import InputError
+from ..hull.panelling import panel_wetted_hull
+from ..hull.vessel import load_vessel
+from ..waves import JonswapSpectrum
+from . import hydro, squat_grid
 from .definition import Transit, format_utc, load_transit
+from .hydro import heading_weights, hydro_coefficients, keel_transfer, motion_rao, response_moments, rigid_body
 from .rice import crossing_rate_per_s, touch_probability
 from .squat_grid import DRY_MARGIN_M, LegSquat, canal_at_level, lattice, solve_level, vessel_fingerprint
 
@@ -102,8 +109,6 @@ class TransitPlan:
         """``progress(what)`` is told of each solve (text); ``legs_progress(done, total)`` of the
         legs fully solved (squat, and the wave response of a leg with waves), once at the start
         and after each leg completes."""
-        from ..hull.vessel import load_vessel
-
         self.transit = tr = transit if isinstance(transit, Transit) else load_transit(transit)
         self.cache_dir = cache_dir
         t0 = time.perf_counter()
@@ -111,7 +116,6 @@ class TransitPlan:
         self.fingerprint = vessel_fingerprint(self.vessel)
         self.timings_s = {}
         self.counts = {"squat_levels": 0, "hydro_depths": 0}  # used (solved or read from the cache)
-        from . import hydro, squat_grid
 
         n0 = (squat_grid.SOLVE_COUNT["squat"], hydro.SOLVE_COUNT["hydro"])
         self._progress = progress
@@ -182,10 +186,6 @@ class TransitPlan:
         return pts, draughts
 
     def _solve_waves(self, squats, n_threads) -> list[LegModel]:
-        from ..hull.panelling import panel_wetted_hull
-        from ..waves import JonswapSpectrum
-        from .hydro import heading_weights, hydro_coefficients, keel_transfer, motion_rao, response_moments, rigid_body
-
         tr, v = self.transit, self.vessel
         T = tr.draught_mean_m
         legs_needing = [i for i, leg in enumerate(tr.legs) if leg.waves is not None]
@@ -344,8 +344,6 @@ class TransitPlan:
         same as planning the definition with those draughts. None when the definition
         or the solvers refuse it (a draught not below the vessel's depth, a leg refused at
         every level): such a draught does not pass."""
-        from dataclasses import replace
-
         tr = self.transit
         t2 = replace(tr, draught_fore_m=tr.draught_fore_m + draught_increase_m,
                      draught_aft_m=tr.draught_aft_m + draught_increase_m)
@@ -439,14 +437,10 @@ class TransitPlan:
 
     @staticmethod
     def _squat_solves():
-        from . import squat_grid
-
         return squat_grid.SOLVE_COUNT["squat"]
 
     @staticmethod
     def _hydro_solves():
-        from . import hydro
-
         return hydro.SOLVE_COUNT["hydro"]
 
     # -- the answer --------------------------------------------------------
@@ -518,8 +512,6 @@ def _omega_grid(h, depth_m: float) -> np.ndarray:
     """The solved wave frequencies at a depth: Capytaine's finite-depth Green function
     fails at small k h (refused below 0.1, its Prony fit failing at 0.11), so the grid
     starts no lower than where k h = :data:`MIN_KH`."""
-    from ..constants import G_M_S2
-
     wmin = h.omega_min_rad_s
     if math.isfinite(depth_m):
         k = MIN_KH / depth_m

@@ -24,8 +24,10 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+from scipy.interpolate import PchipInterpolator
 
 from ..errors import InputError
+from ..squat import run_squat_study
 
 SQUAT_CACHE_VERSION = 1
 #: Lattice levels leaving less water than this under the deepest draught are not solved (m).
@@ -125,8 +127,6 @@ def solve_level(vessel, vessel_fp: str, draught_m: float, gm_m: float, canal: di
                 speed_m_s: float, options, rho_kg_m3: float, cache_dir=None) -> dict:
     """Squat at one level: the fields of :data:`FIELDS` from the squat study, or
     ``{"refused": rule}`` when the squat solver refuses the case (too shallow, too fast)."""
-    from ..squat import run_squat_study
-
     key = squat_key(vessel_fp, draught_m, gm_m, canal, offset_m, speed_m_s, options.method, options.mesh,
                     options.free_surface, rho_kg_m3)
     path = None if cache_dir is None else Path(cache_dir) / f"transit-squat-{key[:32]}.json"
@@ -182,8 +182,6 @@ class LegSquat:
                              if "refused" in results[i]), None)
         self._fits = None
         if len(run) >= 2:
-            from scipy.interpolate import PchipInterpolator
-
             x = self.levels_m[run]
             self._fits = {k: PchipInterpolator(x, [results[i][k] for i in run], extrapolate=False)
                           for k in ("sinkage_m", "trim_rad", "heel_rad")}
