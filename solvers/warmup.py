@@ -22,8 +22,17 @@ sources (:func:`is_warm`), so that ``fairway worker`` skips what is warm already
 from __future__ import annotations
 
 import contextlib
+import ctypes
+import hashlib
+import os
+import signal
 import time
 from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
+from pathlib import Path
+
+from .errors import InputError
 
 #: The seed study: MEGA JUMBO in the 600 m x 19.65 m canal (docs/service.md), coarse mesh (the docs' seed study).
 SEED_VESSEL = "mega-jumbo"
@@ -43,9 +52,9 @@ SEAKEEPING_CAMPAIGN = {"name": "warm-up", "vessel": "fishing-24", "speed_kn": 6,
 
 
 def _seed_solver():
-    from .hull.panelling import MESH_DENSITIES, panel_wetted_hull
-    from .squat.double_body import DoubleBodySolver
-    from .squat.study import prepare
+    from .hull.panelling import MESH_DENSITIES, panel_wetted_hull  # noqa: PLC0415 the CLI's parser imports warmup: each piece loads its own solver
+    from .squat.double_body import DoubleBodySolver  # noqa: PLC0415 the CLI's parser imports warmup: each piece loads its own solver
+    from .squat.study import prepare  # noqa: PLC0415 the CLI's parser imports warmup: each piece loads its own solver
 
     v, canal, _offsets, _ship, _speed = prepare(SEED_VESSEL, dict(SEED_CANAL), list(SEED_OFFSETS_M), 1.0, 5.0,
                                                 2.0, SEED_MESH)
@@ -67,21 +76,21 @@ def squat_walls() -> None:
 
 def squat_study() -> None:
     """The whole seed study (allowable speeds and panels too, as a job asks)."""
-    from .squat.study import run_squat_study
+    from .squat.study import run_squat_study  # noqa: PLC0415 the CLI's parser imports warmup: each piece loads its own solver
 
     run_squat_study(SEED_VESSEL, dict(SEED_CANAL), list(SEED_OFFSETS_M), gm_m=5.0, required_ukc_m=2.0,
                     mesh=SEED_MESH, include_panels=True)
 
 
 def panelled_study() -> None:
-    from .squat.study import run_squat_study
+    from .squat.study import run_squat_study  # noqa: PLC0415 the CLI's parser imports warmup: each piece loads its own solver
 
     run_squat_study(SEED_VESSEL, {"points_y_z_m": [list(p) for p in TRAPEZOID_Y_Z_M]}, [0.0], gm_m=5.0,
                     required_ukc_m=2.0, mesh=SEED_MESH, include_panels=True)
 
 
 def seakeeping_realisation() -> None:
-    from .seakeeping.campaign import load_campaign, run_campaign_realisation
+    from .seakeeping.campaign import load_campaign, run_campaign_realisation  # noqa: PLC0415 the CLI's parser imports warmup: each piece loads its own solver
 
     run_campaign_realisation(load_campaign(SEAKEEPING_CAMPAIGN), 0, 0)
 
@@ -96,10 +105,7 @@ PLAN: dict[str, tuple[tuple[Callable[[], None], ...], ...]] = {
 
 def source_digest() -> str:
     """sha256 of every solver source file and of numba's version: what the cached kernels depend on."""
-    import hashlib
-    from pathlib import Path
-
-    import numba
+    import numba  # noqa: PLC0415 the CLI parser imports this module; numba loads with the solvers
 
     h = hashlib.sha256(numba.__version__.encode())
     root = Path(__file__).parent
@@ -111,9 +117,6 @@ def source_digest() -> str:
 
 def _marker(group: str):
     """The file saying that ``group`` was warmed, next to numba's cache of these sources."""
-    import os
-    from pathlib import Path
-
     base = os.environ.get("NUMBA_CACHE_DIR") or Path(__file__).parent / "__pycache__"
     return Path(base) / f"fairway-warm-{group}.txt"
 
@@ -128,8 +131,7 @@ def is_warm(group: str) -> bool:
 
 def hull_data_available() -> bool:
     """True when the fishing-24 hull files can be read (the seakeeping warm-up needs them)."""
-    from .errors import InputError
-    from .hull.vessel import load_vessel
+    from .hull.vessel import load_vessel  # noqa: PLC0415 the CLI's parser imports warmup: each piece loads its own solver
 
     try:
         load_vessel("fishing-24")
@@ -141,9 +143,6 @@ def hull_data_available() -> bool:
 def _die_with_parent() -> None:  # pragma: no cover - runs in the pool processes
     """Linux: a warm-up process is killed with the process that started it (no orphan compiling on)."""
     try:
-        import ctypes
-        import signal
-
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
     except (OSError, AttributeError):
         pass
@@ -164,9 +163,6 @@ def warm(groups=GROUPS, jobs: int = 2, log: Callable[[str], None] | None = None)
     (fresh interpreters: the compiled code of one reaches the others through the
     cache only); with 1, in this process.
     """
-    from concurrent.futures import ProcessPoolExecutor
-    from multiprocessing import get_context
-
     say = log or (lambda _msg: None)
     unknown = [g for g in groups if g not in PLAN]
     if unknown:
