@@ -177,7 +177,7 @@ def deck_edge_from_mesh(mesh: Mesh, draft_m: float, n_stations: int = 60) -> np.
     x0, x1 = float(v[:, 0].min()), float(v[:, 0].max())
     edges = np.linspace(x0, x1, n_stations + 1)
     out = []
-    for a, b in zip(edges[:-1], edges[1:]):
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
         sel = v[(v[:, 0] >= a) & (v[:, 0] <= b)]
         if len(sel):
             k = int(np.argmax(np.abs(sel[:, 1])))

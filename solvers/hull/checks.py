@@ -239,10 +239,10 @@ def close_top(mesh: Mesh, field: str = "hull.mesh") -> tuple[Mesh, int]:
     real = a != b
     a, b = a[real], b[real]
     n = len(mesh.vertices)
-    directed = set(zip(a.tolist(), b.tolist()))
+    directed = set(zip(a.tolist(), b.tolist(), strict=True))
     # boundary edges are those whose reverse is absent; the lid runs them reversed
     nxt = {}
-    for u, w in zip(a.tolist(), b.tolist()):
+    for u, w in zip(a.tolist(), b.tolist(), strict=True):
         if (w, u) not in directed:
             nxt[w] = u
     loops = chain_ids(np.array(list(nxt.items()), dtype=np.int64))

@@ -731,7 +731,7 @@ def _follow_ends(pts, kept, cstart, order, tol):
 
 def _resample_all(curves, ns: int, xs: np.ndarray) -> np.ndarray:
     """:func:`_resample` of every station's curve: (n_stations, ns + 1, 3)."""
-    return np.array([_resample(c, ns, xi) for c, xi in zip(curves, xs)])
+    return np.array([_resample(c, ns, xi) for c, xi in zip(curves, xs, strict=True)])
 
 
 def _resample(curve, ns: int, xi: float) -> np.ndarray:

@@ -166,7 +166,7 @@ def build_model(vessel, kg_m: float | None = None, speed_m_s: float = 0.0, *, hu
         deck = DeckModel(dm.vertices[dm.faces] - cog, dm.is_triangle, tops, ports, rho_kg_m3=rho_kg_m3)
     elif arr is not None and well_masks:
         wells = []
-        for well, mask in zip(arr.wells, well_masks):
+        for well, mask in zip(arr.wells, well_masks, strict=True):
             tops, ports = bulwark_openings(hull.deck_edge_m, well.bulwark, well.freeing_ports, cog,
                                            segment_length_m=1.0, cd_top=discharge_coefficient_top,
                                            cd_port=discharge_coefficient_port, non_return=non_return_ports)

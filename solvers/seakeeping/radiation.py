@@ -351,7 +351,7 @@ def _load_model(path, key: str) -> RadiationModel | None:
                 return None
             ints, errs, a, b, c = d["pair_ints"], d["pair_errors"], d["a"], d["b"], d["c"]
             pairs, ka, kv = [], 0, 0
-            for (i, j, o, refl), (eb, ea, end) in zip(ints.tolist(), errs.tolist()):
+            for (i, j, o, refl), (eb, ea, end) in zip(ints.tolist(), errs.tolist(), strict=True):
                 m = StateSpaceKernel(a[ka:ka + o * o].reshape(o, o).copy(), b[kv:kv + o].copy(), c[kv:kv + o].copy(),
                                      o, refl)
                 pairs.append(PairFit(i, j, m, eb, ea, end))

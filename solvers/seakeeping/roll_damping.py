@@ -375,7 +375,7 @@ def midship_section_area_m2(mesh, draft_m: float, x_m: float = 0.0) -> float:
     s[s == 0.0] = 1e-12  # a vertex on the cut plane counts as just forward of it
     cross = (np.min(s, axis=1) < 0) & (np.max(s, axis=1) > 0)
     area = 0.0
-    for tri, dist in zip(p[cross], s[cross]):
+    for tri, dist in zip(p[cross], s[cross], strict=True):
         pts = []
         for i, j in ((0, 1), (1, 2), (2, 0)):
             if (dist[i] < 0) != (dist[j] < 0):

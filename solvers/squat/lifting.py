@@ -100,7 +100,7 @@ def _centreplane_edges(mesh: Mesh, tol: float):
     owners: dict = defaultdict(list)
     for j, f in enumerate(F):
         ids = list(dict.fromkeys(int(i) for i in f))
-        for a, b in zip(ids, ids[1:] + ids[:1]):
+        for a, b in zip(ids, ids[1:] + ids[:1], strict=True):
             if on[a] and on[b]:
                 owners[(min(a, b), max(a, b))].append(j)
     pairs = [(e, o) for e, o in owners.items() if len(o) == 2]
@@ -388,7 +388,7 @@ class LiftingSolver:
         symmetry, :class:`EdgeGradient` for all of it."""
         if self._edge_gradient is None:
             te = self.trailing_edge
-            cut = () if te is None else list(zip(te.port, te.starboard))
+            cut = () if te is None else list(zip(te.port, te.starboard, strict=True))
             self._edge_gradient = EdgeGradient(self.mesh, cut)
         if self._mirror is None:
             return self._edge_gradient.apply(phi)

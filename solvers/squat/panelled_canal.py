@@ -137,8 +137,8 @@ def canal_cells(points_y_z_m: np.ndarray, hull_points_m: np.ndarray, size_m: flo
     base = []
     for k, lk in enumerate(length):
         sb = np.linspace(0.0, lk, max(1, int(math.ceil(lk / size_m))) + 1)
-        for s0, s1 in zip(sb[:-1], sb[1:]):
-            base += [(x0, x1, k, s0, s1) for x0, x1 in zip(x[:-1], x[1:])]
+        for s0, s1 in zip(sb[:-1], sb[1:], strict=True):
+            base += [(x0, x1, k, s0, s1) for x0, x1 in zip(x[:-1], x[1:], strict=True)]
     cells, done, n_done = np.array(base, dtype=float), [], 0
     h_min = MIN_PANEL_FRACTION * size_m
     while len(cells):
@@ -207,7 +207,7 @@ def canal_mesh(section: SectionCanal, hull: Mesh, size_m: float, distance_ratio:
 
 def _girth_points(points: np.ndarray, ds_m: float) -> np.ndarray:
     out = [points[0]]
-    for a, b in zip(points[:-1], points[1:]):
+    for a, b in zip(points[:-1], points[1:], strict=True):
         k = max(1, int(math.ceil(np.hypot(*(b - a)) / ds_m)))
         for t in np.linspace(0, 1, k + 1)[1:]:
             out.append(a + t * (b - a))
@@ -218,7 +218,7 @@ def _end_cap(g: np.ndarray, x_m: float, normal_x: float, ds_m: float) -> Mesh:
     """The canal cross-section at x = x_m as panels (normal along normal_x):
     vertical strips between consecutive girth points and the waterline."""
     verts, faces = [], []
-    for (y0, z0), (y1, z1) in zip(g[:-1], g[1:]):
+    for (y0, z0), (y1, z1) in zip(g[:-1], g[1:], strict=True):
         if abs(y1 - y0) < 1e-9 * max(abs(y0), abs(y1), 1.0):
             continue
         nz = max(1, int(math.ceil(max(-z0, -z1) / ds_m)))

@@ -234,7 +234,7 @@ def _double_body_study(v, canal, offsets, ship, speed, speeds, required_ukc_m, m
         solutions = solver.solve_offsets(offsets, 1.0)
     else:
         solutions = (solver.solve(offset_m=y, speed_m_s=1.0) for y in offsets)
-    for k, (y, sol) in enumerate(zip(offsets, solutions)):
+    for k, (y, sol) in enumerate(zip(offsets, solutions, strict=True)):
         f = sol.forces(rho_kg_m3)
         bed = _bed_depth(canal, y, ship.beam_m)
         r = squat_from_forces(f, ship, depth_fr, y, speed, rho_kg_m3, g_m_s2, required_ukc_m, bed,

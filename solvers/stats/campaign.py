@@ -135,7 +135,7 @@ def _failure_block(prefix, records, flag_key, time_key, exposure_s, confidence):
     k = sum(flags)
     cp = clopper_pearson(k, n, confidence)
     durations = []
-    for r, f in zip(records, flags):
+    for r, f in zip(records, flags, strict=True):
         discard = (r["simulated_s"] - r["record_s"]) if r.get("simulated_s") is not None else 0.0
         t_fail = r.get(time_key)
         if f and t_fail is not None:

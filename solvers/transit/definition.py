@@ -360,7 +360,7 @@ def load_transit(source) -> Transit:
         if x <= 1.0:
             raise InputError(f"hydrodynamics.depth_ratios[{i}]", f"must exceed 1 (water deeper than the draught), got {x:g}")
         rs.append(x)
-    if any(b <= a for a, b in zip(rs, rs[1:])):
+    if any(b <= a for a, b in zip(rs, rs[1:], strict=False)):
         raise InputError("hydrodynamics.depth_ratios", "must be strictly increasing")
     wmin = require_positive_finite("hydrodynamics.omega_min_rad_s", hy.get("omega_min_rad_s", hd.omega_min_rad_s))
     wmax = require_positive_finite("hydrodynamics.omega_max_rad_s", hy.get("omega_max_rad_s", hd.omega_max_rad_s))

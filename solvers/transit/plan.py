@@ -486,7 +486,7 @@ class TransitPlan:
             "entry_s": float(self.transit.leg_entry_s[lm.index]), "offset_m": leg.offset_m,
             "charted_depth_m": leg.charted_depth_m, "allowance_m": leg.allowance_m, "tide_lag_s": leg.tide_lag_s,
             "keel_points": [{"name": n, "x_m": float(p[0]), "y_m": float(p[1]), "draught_m": float(t)}
-                            for n, p, t in zip(KEEL_POINTS, lm.points_xy_m, lm.draughts_m)],
+                            for n, p, t in zip(KEEL_POINTS, lm.points_xy_m, lm.draughts_m, strict=True)],
             "squat": {
                 "method": self.transit.squat.method, "mesh": self.transit.squat.mesh,
                 "levels_m": [float(z) for z in sq.levels_m],
@@ -502,7 +502,7 @@ class TransitPlan:
                 "depth_ratios": [None if math.isinf(r) else float(r) for r in lm.ratios],
                 "sigma_m": {n: [float(math.sqrt(m)) for m in lm.m0[:, k]] for k, n in enumerate(KEEL_POINTS)},
                 "tz_s": {n: [float(2 * math.pi * math.sqrt(a / b)) if b > 0 else None
-                             for a, b in zip(lm.m0[:, k], lm.m2[:, k])] for k, n in enumerate(KEEL_POINTS)},
+                             for a, b in zip(lm.m0[:, k], lm.m2[:, k], strict=True)] for k, n in enumerate(KEEL_POINTS)},
                 "energy_fraction": [float(f) for f in lm.energy_fraction],
             }
         return d

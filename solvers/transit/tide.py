@@ -81,7 +81,7 @@ class HarmonicTide:
     def level_m(self, t_s) -> np.ndarray:
         t = np.asarray(t_s, dtype=float)
         z = np.full(t.shape, self.mean_level_m)
-        for a, w, p in zip(self.amplitudes_m, self.omegas_rad_s, self.phases_rad):
+        for a, w, p in zip(self.amplitudes_m, self.omegas_rad_s, self.phases_rad, strict=True):
             z = z + a * np.cos(w * (t - self.epoch_s) - p)
         return z
 

@@ -122,7 +122,7 @@ class WaveSpectrum:
         pieces = [p for p in (a, 0.5 * wp, wp, 2.0 * wp, 4.0 * wp) if p >= a]
         pieces = sorted(set([p for p in pieces if p < b] + [b]))
         total = 0.0
-        for lo, hi in zip(pieces[:-1], pieces[1:]):
+        for lo, hi in zip(pieces[:-1], pieces[1:], strict=True):
             total += integrate.quad(f, lo, hi, **_QUAD)[0]
         return total
 
@@ -171,7 +171,7 @@ class WaveSpectrum:
         wp = self.peak_omega_rad_s
         f = lambda w: float(self.density_m2_s(w)) ** 2  # noqa: E731
         pts = [0.0, 0.5 * wp, wp, 2 * wp, 4 * wp]
-        total = sum(integrate.quad(f, lo, hi, **_QUAD)[0] for lo, hi in zip(pts[:-1], pts[1:]))
+        total = sum(integrate.quad(f, lo, hi, **_QUAD)[0] for lo, hi in zip(pts[:-1], pts[1:], strict=True))
         return total + integrate.quad(f, pts[-1], math.inf, **_QUAD)[0]
 
 
@@ -309,7 +309,7 @@ class JonswapSpectrum(WaveSpectrum):
             wp = self.peak_omega_rad_s
             f = lambda w: float(self._shape(w)[0])  # noqa: E731
             pts = [0.0, 0.5 * wp, 0.8 * wp, wp, 1.25 * wp, 2.0 * wp, 4.0 * wp]
-            total = sum(integrate.quad(f, lo, hi, **_QUAD)[0] for lo, hi in zip(pts[:-1], pts[1:]))
+            total = sum(integrate.quad(f, lo, hi, **_QUAD)[0] for lo, hi in zip(pts[:-1], pts[1:], strict=True))
             self._shape_integral_cache = total + integrate.quad(f, pts[-1], math.inf, **_QUAD)[0]
         return self._shape_integral_cache
 

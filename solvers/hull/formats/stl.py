@@ -160,7 +160,7 @@ def write_stl(mesh: Mesh, path, binary: bool = True) -> Path:
         p.write_bytes(header + struct.pack("<I", len(tri)) + rec.tobytes())
     else:
         lines = [f"solid {mesh.name}"]
-        for nn, t in zip(n, tri):
+        for nn, t in zip(n, tri, strict=True):
             lines.append(f" facet normal {nn[0]:.7g} {nn[1]:.7g} {nn[2]:.7g}\n  outer loop")
             lines.extend(f"   vertex {a:.9g} {b:.9g} {c:.9g}" for a, b, c in t)
             lines.append("  endloop\n endfacet")

@@ -238,7 +238,7 @@ def _solve_shape(targets: dict, ends, nominal, nose, floor=None):
     cons = [{"type": "eq", "fun": equalities}]
     if floor is not None:
         cons.append({"type": "ineq", "fun": lambda p: _curve(p, ends, nose)(floor[0]) - floor[1]})
-    bounds = list(zip(*_SHAPE_BOUNDS))
+    bounds = list(zip(*_SHAPE_BOUNDS, strict=True))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         for start in starts:

@@ -431,7 +431,7 @@ def _hull_mesh(form: FishingForm, name: str) -> tuple[Mesh, np.ndarray, np.ndarr
     rings = [form.port_ring(x0, p.n_below, p.n_above, p.n_deck) for x0 in x0s]
     m = len(rings[0])
     verts = []
-    for x0, ring in zip(x0s, rings):
+    for x0, ring in zip(x0s, rings, strict=True):
         x = x0 + form.rake_shift_m(x0, ring[:, 1])
         verts.append(np.column_stack([x, ring[:, 0], ring[:, 1]]))
     V = np.vstack(verts)  # index (station k, point j) -> k*m + j
@@ -582,7 +582,7 @@ def explicit_ports(items: list, x_aft_m: float, x_fore_m: float, bulwark_height_
         ports.append(FreeingPort(x_m=x, length_m=lp, height_m=h, side=side, sill_m=sill))
     for side in ("port", "starboard"):
         s = sorted((q for q in ports if q.side == side), key=lambda q: q.x_m)
-        for a, b in zip(s, s[1:]):
+        for a, b in zip(s, s[1:], strict=False):
             if a.x_m + 0.5 * a.length_m > b.x_m - 0.5 * b.length_m + 1e-9:
                 raise InputError(pre, f"{side} ports at x = {a.x_m:g} and {b.x_m:g} m overlap")
     return ports
