@@ -378,7 +378,7 @@ def check_units(mesh: Mesh, expected_length_m: float | None, report: MeshReport 
             for name, f in (("mm", 1000.0), ("cm", 100.0), ("in", 39.37), ("ft", 3.281)):
                 if abs(np.log(ratio / f)) < 0.4:
                     hint = f"; the file is probably in {name} (set units: {name!r})"
-            for name, f in (("mm", 1e-3),):
+            for _unit, f in (("mm", 1e-3),):
                 if abs(np.log(ratio / f)) < 0.4:
                     hint = "; the file is probably 1000x too small (in km?) or the scale is wrong"
             raise InputError(field, f"{mesh.name}: hull length {length:.6g} m is {ratio:.4g} x the stated lpp {expected_length_m:g} m{hint}")

@@ -160,7 +160,7 @@ class _Floater:
 def _equilibrium(floater: _Floater, heel, volume, free_trim, trim0=0.0, sink0=0.0) -> Equilibrium:
     trim = trim0 if free_trim else 0.0
     total_it = 0
-    for k in range(40):
+    for _ in range(40):
         s, vi, wp, g, it = floater.solve_sinkage(heel, trim, sink0, volume)
         total_it += it
         sink0 = s
@@ -235,7 +235,7 @@ def _vanishing(fl: _Floater, curve: GZCurve, states) -> float | None:
             from scipy.optimize import brentq  # noqa: PLC0415 scipy.optimize adds 0.1-0.15 s to every `import solvers.hull`; only the vanishing angle needs it
             st = states[k]
 
-            def f(phi):
+            def f(phi, st=st):
                 return _equilibrium(fl, phi, curve.displacement_m3, curve.free_trim, st.trim_rad, st.sinkage_m).gz_m
 
             return float(brentq(f, heel[k], heel[k + 1], xtol=1e-7))

@@ -904,8 +904,8 @@ class DoubleBodySolver:
         all_idx = np.arange(n)
         out = []
         for which in (0, 1):
-            lr = _aca(lambda i: self._block(np.array([i]), all_idx, offset_m, which)[0],
-                      lambda j: self._block(all_idx, np.array([j]), offset_m, which)[:, 0],
+            lr = _aca(lambda i, which=which: self._block(np.array([i]), all_idx, offset_m, which)[0],
+                      lambda j, which=which: self._block(all_idx, np.array([j]), offset_m, which)[:, 0],
                       n, LOW_RANK_TOL, max(8, n // LOW_RANK_FRACTION))
             if lr is None:
                 return None
@@ -993,7 +993,7 @@ class DoubleBodySolver:
             for y in offsets:
                 yield self.solve(y, speed_m_s)
             return
-        self.mirror_map  # cached before the threads read it
+        _ = self.mirror_map  # cached before the threads read it
         if not own.factorised:
             t = time.perf_counter()
             own.factorise()

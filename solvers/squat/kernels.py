@@ -175,19 +175,19 @@ def panel_sd_q(x, p, is_tri, c, n, area, size, far_ratio, q):
         ex = q[k1, 0] - q[k, 0]
         ey = q[k1, 1] - q[k, 1]
         ez = q[k1, 2] - q[k, 2]
-        l = math.sqrt(ex * ex + ey * ey + ez * ez)
-        if l <= 0.0:
+        edge_len = math.sqrt(ex * ex + ey * ey + ez * ez)
+        if edge_len <= 0.0:
             continue
         # outward in-plane edge normal m = t x n
-        mx = (ey * n[2] - ez * n[1]) / l
-        my = (ez * n[0] - ex * n[2]) / l
-        mz = (ex * n[1] - ey * n[0]) / l
+        mx = (ey * n[2] - ez * n[1]) / edge_len
+        my = (ez * n[0] - ex * n[2]) / edge_len
+        mz = (ex * n[1] - ey * n[0]) / edge_len
         dd = mx * (q[k, 0] - x[0]) + my * (q[k, 1] - x[1]) + mz * (q[k, 2] - x[2])
         ra = math.sqrt((x[0] - q[k, 0]) ** 2 + (x[1] - q[k, 1]) ** 2 + (x[2] - q[k, 2]) ** 2)
         rb = math.sqrt((x[0] - q[k1, 0]) ** 2 + (x[1] - q[k1, 1]) ** 2 + (x[2] - q[k1, 2]) ** 2)
-        den = ra + rb - l
-        if den > 1e-13 * l:
-            s += dd * math.log((ra + rb + l) / den)
+        den = ra + rb - edge_len
+        if den > 1e-13 * edge_len:
+            s += dd * math.log((ra + rb + edge_len) / den)
     s -= h * d
     return s, d
 

@@ -286,7 +286,9 @@ class FishingForm:
             return self._volume_lcb(nf, na)[0] - target
 
         def solve_same():
-            f = lambda n: vol_err(n, n)
+            def f(n):
+                return vol_err(n, n)
+
             if f(lo) < 0 or f(hi) > 0:
                 vmin, vmax = (self._volume_lcb(hi, hi)[0], self._volume_lcb(lo, lo)[0])
                 k = p.lpp_m * p.beam_m * p.draft_m
@@ -298,7 +300,9 @@ class FishingForm:
             return solve_same()
 
         def nf_for(na):
-            f = lambda nf: vol_err(nf, na)
+            def f(nf):
+                return vol_err(nf, na)
+
             if f(lo) < 0 or f(hi) > 0:
                 return None
             return brentq(f, lo, hi, xtol=1e-10)
@@ -320,7 +324,9 @@ class FishingForm:
         a, b = sorted((pts[i][0], pts[j][0]))
         if a == b:
             return pts[i][1], pts[i][0]
-        g = lambda na: self._volume_lcb(nf_for(na), na)[1] - p.lcb_m
+        def g(na):
+            return self._volume_lcb(nf_for(na), na)[1] - p.lcb_m
+
         na = brentq(g, a, b, xtol=1e-10)
         return nf_for(na), na
 
@@ -486,19 +492,19 @@ def required_freeing_port_area_m2(bulwark_length_m: float, lpp_m: float, bulwark
     shrink by the same rate per 0.1 m (0.9 - h) (the reduction is applied).
     Standard (or greater) sheer is assumed (ICLL adds up to 50% with no sheer).
     """
-    l = min(float(bulwark_length_m), 0.7 * float(lpp_m))
+    well_m = min(float(bulwark_length_m), 0.7 * float(lpp_m))
     if rule == "fishing":
         k = float(np.interp(lpp_m, [12.0, 24.0], [0.035, 0.07]))
-        a = k * l
+        a = k * well_m
     elif rule == "load_line":
-        a = 0.7 + 0.035 * l if l <= 20.0 else 0.07 * l
+        a = 0.7 + 0.035 * well_m if well_m <= 20.0 else 0.07 * well_m
     else:
         raise InputError(f"{FIELD}.freeing_port_rule", f"unknown rule {rule!r}")
     h = float(bulwark_height_m)
     if h > 1.2:
-        a += 0.004 * l * (h - 1.2) / 0.1
+        a += 0.004 * well_m * (h - 1.2) / 0.1
     elif h < 0.9:
-        a -= 0.004 * l * (0.9 - h) / 0.1
+        a -= 0.004 * well_m * (0.9 - h) / 0.1
     return max(a, 0.0)
 
 
@@ -523,19 +529,19 @@ def layout_ports(lay: dict, x_aft_m: float, x_fore_m: float, bulwark_height_m: f
         n = integer(f"{pre}.count_per_side", lay["count_per_side"], 1, 50, int_only=True)
     else:
         n = max(1, math.ceil(required / (lp * h) - 1e-9))
-    l = x_fore_m - x_aft_m
-    if n * lp > 0.8 * l:
-        raise InputError(pre, f"{n} ports of {lp:g} m do not fit in 80% of the {l:.2f} m bulwark")
+    bulwark_m = x_fore_m - x_aft_m
+    if n * lp > 0.8 * bulwark_m:
+        raise InputError(pre, f"{n} ports of {lp:g} m do not fit in 80% of the {bulwark_m:.2f} m bulwark")
     # lowest point of the deck at side within the well
     xs = np.linspace(x_aft_m, x_fore_m, 401)
     zs = np.interp(xs, deck_edge[:, 0], deck_edge[:, 2])
     x_low = float(xs[np.argmin(zs)])
     # central half of the well around x_low (clipped inside the well)
-    c0 = min(max(x_low - 0.25 * l, x_aft_m), x_fore_m - 0.5 * l)
-    c1 = c0 + 0.5 * l
+    c0 = min(max(x_low - 0.25 * bulwark_m, x_aft_m), x_fore_m - 0.5 * bulwark_m)
+    c1 = c0 + 0.5 * bulwark_m
     n_c = min(n, math.ceil(2 * n / 3))
     n_rest = n - n_c
-    n_aft = int(round(n_rest * (c0 - x_aft_m) / max(l - 0.5 * l, 1e-9)))
+    n_aft = int(round(n_rest * (c0 - x_aft_m) / max(bulwark_m - 0.5 * bulwark_m, 1e-9)))
     n_fore = n_rest - n_aft
     centres = []
 
