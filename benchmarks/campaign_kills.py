@@ -84,7 +84,7 @@ def main(argv=None) -> int:
             def run_reference() -> None:
                 try:
                     reference.extend(undisturbed_summaries(env, body))
-                except BaseException as exc:  # noqa: BLE001 - reported below
+                except BaseException as exc:  # reported below
                     ref_errors.append(f"{type(exc).__name__}: {str(exc)[-2000:]}")
 
             ref = threading.Thread(target=run_reference)

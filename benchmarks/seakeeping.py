@@ -43,9 +43,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from solvers.seakeeping import build_model  # noqa: E402
-from solvers.seakeeping.simulation import DEFAULT_DT_S, simulate  # noqa: E402
-from solvers.waves import ITTCSpectrum, realise  # noqa: E402
+from solvers.seakeeping import build_model
+from solvers.seakeeping.simulation import DEFAULT_DT_S, simulate
+from solvers.waves import ITTCSpectrum, realise
 
 
 def naive_pressure_eval(corners, sea, t):

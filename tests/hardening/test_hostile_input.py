@@ -200,7 +200,7 @@ def _peak_parse_bytes(data: bytes, **kw) -> tuple[int, Exception | None]:
     err = None
     try:
         parse_stl(data, name="bomb.stl", **kw)
-    except Exception as exc:  # noqa: BLE001 - returned to the test, which says what it expects
+    except Exception as exc:  # returned to the test, which says what it expects
         err = exc
     finally:
         _, peak = tracemalloc.get_traced_memory()
