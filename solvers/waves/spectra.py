@@ -118,7 +118,8 @@ class WaveSpectrum:
         if math.isinf(b) and n >= 4:
             return math.inf
         wp = self.peak_omega_rad_s
-        f = lambda w: w ** n * float(self.density_m2_s(w))  # noqa: E731
+        def f(w):
+            return w ** n * float(self.density_m2_s(w))
         pieces = [p for p in (a, 0.5 * wp, wp, 2.0 * wp, 4.0 * wp) if p >= a]
         pieces = sorted(set([p for p in pieces if p < b] + [b]))
         total = 0.0
@@ -139,7 +140,8 @@ class WaveSpectrum:
             raise InputError("fraction", "must lie in (0, 1)")
         wp = self.peak_omega_rad_s
         lo, hi = wp * 1e-3, wp * 1e3
-        g = lambda w: float(self.cumulative_fraction(w)) - q  # noqa: E731
+        def g(w):
+            return float(self.cumulative_fraction(w)) - q
         while g(hi) < 0:
             hi *= 10.0
         return optimize.brentq(g, lo, hi, xtol=1e-14 * wp, rtol=1e-14)
@@ -169,7 +171,8 @@ class WaveSpectrum:
     def integral_of_square_m4_s(self) -> float:
         """int_0^inf S(omega)^2 d omega [m^4 s/rad]; sets the sampling error of m0 estimates."""
         wp = self.peak_omega_rad_s
-        f = lambda w: float(self.density_m2_s(w)) ** 2  # noqa: E731
+        def f(w):
+            return float(self.density_m2_s(w)) ** 2
         pts = [0.0, 0.5 * wp, wp, 2 * wp, 4 * wp]
         total = sum(integrate.quad(f, lo, hi, **_QUAD)[0] for lo, hi in zip(pts[:-1], pts[1:], strict=True))
         return total + integrate.quad(f, pts[-1], math.inf, **_QUAD)[0]
@@ -307,7 +310,8 @@ class JonswapSpectrum(WaveSpectrum):
     def _shape_integral(self) -> float:
         if self._shape_integral_cache is None:
             wp = self.peak_omega_rad_s
-            f = lambda w: float(self._shape(w)[0])  # noqa: E731
+            def f(w):
+                return float(self._shape(w)[0])
             pts = [0.0, 0.5 * wp, 0.8 * wp, wp, 1.25 * wp, 2.0 * wp, 4.0 * wp]
             total = sum(integrate.quad(f, lo, hi, **_QUAD)[0] for lo, hi in zip(pts[:-1], pts[1:], strict=True))
             self._shape_integral_cache = total + integrate.quad(f, pts[-1], math.inf, **_QUAD)[0]

@@ -141,7 +141,8 @@ def test_mesh_closed_outward_ship_frame(mega):
     assert v[:, 2].min() == pytest.approx(0.0, abs=1e-9) and v[:, 2].max() == pytest.approx(30.0)
     assert np.abs(v[:, 1]).max() == pytest.approx(28.5)
     # mirror symmetric
-    key = lambda a: np.round(a, 6)[np.lexsort(np.round(a, 6).T)]  # noqa: E731
+    def key(a):
+        return np.round(a, 6)[np.lexsort(np.round(a, 6).T)]
     assert np.array_equal(key(v), key(v * [1, -1, 1]))
     # outward: flat-bottom panels amidships point down, deck panels up, side panels outwards
     c, n = m.centers, m.normals
@@ -332,7 +333,8 @@ def test_bulb_fairs_into_the_stem_without_slivers(mega):
 
     b = mega.meta["design"].bulb
     z1, e = b.zeta_fillet, 1e-6
-    q = lambda z: float(b.q(np.array([z]))[0])  # noqa: E731
+    def q(z):
+        return float(b.q(np.array([z]))[0])
     assert q(z1 + e) == pytest.approx(q(z1 - e), abs=1e-5)
     assert (q(z1 + 2 * e) - q(z1 + e)) / e == pytest.approx((q(z1 - e) - q(z1 - 2 * e)) / e, rel=1e-3)
     assert b.zc_m + b.rz_m * b.zeta_top == pytest.approx(17.0) and q(b.zeta_top - 1e-12) < 1e-9

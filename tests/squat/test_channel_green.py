@@ -72,13 +72,15 @@ def test_closed_form_far_remainders_match_the_general_one():
         for x, c in [(np.array([150.0, 20, -5]), np.array([-10.0, -3, -12])),
                      (np.array([-120.0, 5, -1]), np.array([10.0, -20, -16]))]:
             v, d, ok = own_family_far(x, c, n, kind, h, W)
-            r = lambda cc: remainder_w(x, cc, kind, h, W, 0.0, ch, cw, 1, True)  # noqa: E731
+            def r(cc):
+                return remainder_w(x, cc, kind, h, W, 0.0, ch, cw, 1, True)
             assert ok and v == pytest.approx(r(c), abs=1e-12)
             assert d == pytest.approx((r(c + 1e-4 * n) - r(c - 1e-4 * n)) / 2e-4, rel=1e-6)
     kind, h, W, ch, cw = green_params(19.65, 600.0)
     x, c, y0 = np.array([40.0, 20, -5]), np.array([-10.0, -3, -12]), 150.0
     v, d, ok = wall_family_far(x, c, n, h, W, y0)
-    r = lambda cc: remainder_w(x, cc, kind, h, W, y0, ch, cw, 2, False)  # noqa: E731
+    def r(cc):
+        return remainder_w(x, cc, kind, h, W, y0, ch, cw, 2, False)
     assert ok and v == pytest.approx(r(c), abs=1e-12)
     assert d == pytest.approx((r(c + 1e-4 * n) - r(c - 1e-4 * n)) / 2e-4, rel=1e-6)
 

@@ -66,7 +66,8 @@ def test_off_centre_wake_solve_equals_the_dense_augmented_system(wig, drift):
     S0, D = s.kutta_block().full()
     Sw, Dw = db.wall_matrices(y)
     Ww = s._wake_walls(y)
-    dense = lambda m: m.dense() if hasattr(m, "dense") else np.asarray(m)
+    def dense(m):
+        return m.dense() if hasattr(m, "dense") else np.asarray(m)
     A = D + dense(Dw)
     np.add.at(A.T, s.trailing_edge.port, Ww.T)
     np.subtract.at(A.T, s.trailing_edge.starboard, Ww.T)

@@ -69,7 +69,8 @@ def test_open_water_asymmetric_against_cauchy_quadrature():
     def pv(x):  # PV int S'(xi)/(x - xi) dxi = -PV int S'(xi)/(xi - x)
         return -quad(dS, -L / 2, L / 2, weight="cauchy", wvar=x, limit=200)[0]
 
-    beam = lambda x: B0 * (1 - (2 * x / L) ** 2)
+    def beam(x):
+        return B0 * (1 - (2 * x / L) ** 2)
     k = -RHO * U**2 / (2 * math.pi * h * math.sqrt(1 - U**2 / (G * h)))
     f3 = k * quad(lambda x: beam(x) * pv(x), -L / 2, L / 2, limit=200)[0]
     f5 = k * quad(lambda x: x * beam(x) * pv(x), -L / 2, L / 2, limit=200)[0]

@@ -134,8 +134,10 @@ def test_interval_bad_input():
 
 def test_weighted_bootstrap_equals_row_bootstrap():
     rows = np.random.default_rng(4).gamma(3.0, 1.0, size=(25, 2))
-    ratio_rows = lambda z: z[..., 0].sum(-1) / z[..., 1].sum(-1)  # noqa: E731
-    ratio_w = lambda w: (w @ rows[:, 0]) / (w @ rows[:, 1])  # noqa: E731
+    def ratio_rows(z):
+        return z[..., 0].sum(-1) / z[..., 1].sum(-1)
+    def ratio_w(w):
+        return (w @ rows[:, 0]) / (w @ rows[:, 1])
     from solvers.stats.intervals import bootstrap_interval_weighted
     for method in ("bca", "percentile"):
         a = bootstrap_interval(rows, ratio_rows, n_resamples=700, method=method, seed=9)

@@ -611,7 +611,8 @@ def validate(params: dict) -> dict:
     for k in ("lpp_m", "beam_m", "draft_m", "depth_m", *COEFFICIENT_KEYS, "lcb_m", "lcf_m"):
         if k not in params:
             raise InputError(f"{FIELD}.{k}", "is required for the container hull")
-    f = lambda k: f"{FIELD}.{k}"  # noqa: E731
+    def f(k):
+        return f"{FIELD}.{k}"
     p: dict = {}
     for k in ("lpp_m", "beam_m", "draft_m", "depth_m"):
         if isinstance(params[k], bool):
