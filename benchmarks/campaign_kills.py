@@ -123,8 +123,8 @@ def main(argv=None) -> int:
             cells = get(api, "alpha", f"{job_id}/cells").json()["items"]
             same = len(cells) == len(reference) and all(
                 {k: v for k, v in got.items() if k != "index"} == {k: v for k, v in want.items() if k != "index"}
-                for got, want in zip(cells, reference))
-            for got, want in zip(cells, reference):
+                for got, want in zip(cells, reference, strict=False))
+            for got, want in zip(cells, reference, strict=False):
                 diff = sorted(k for k in set(got) | set(want) if k != "index" and got.get(k) != want.get(k))
                 if diff:
                     print(f"cell {got.get('index')}: differs from the undisturbed run in {diff}")

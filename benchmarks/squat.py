@@ -99,7 +99,7 @@ def main(argv=None) -> int:
                "default_offsets_serial"]["sinkage_mm"],
            "one_thread_max_relative_sinkage_difference": max(
                abs(a - b) / abs(a) for a, b in zip(settings["default"]["sinkage_mm"],
-                                                   settings["one_thread"]["sinkage_mm"]))}
+                                                   settings["one_thread"]["sinkage_mm"], strict=False))}
     # the assembly shortcuts against the previous path, same mesh, same run
     from solvers.squat import DoubleBodySolver, RectangularCanal
 

@@ -114,7 +114,7 @@ def table(vessels) -> str:
     vals = [row_values(v) for v in vessels]
     for label, key, pkey, fmt in ROWS:
         cells = []
-        for v, d in zip(vessels, vals):
+        for v, d in zip(vessels, vals, strict=False):
             x = d.get(key)
             cells.append(fmt.format(x) if x is not None else "")
             pub = v.definition.get("published", {}).get(pkey) if pkey else None

@@ -62,7 +62,7 @@ def same_engine_model(a, b, cache_dir) -> bool:
     eq = np.array_equal
     return (eq(ma.hull.corners_body, mb.hull.corners_body) and ma.vanishing_stability_rad == mb.vanishing_stability_rad
             and all(eq(x.deck_corners_m, y.deck_corners_m) and eq(x._open_body, y._open_body)
-                    for x, y in zip(ma.wells, mb.wells)) and len(ma.wells) == len(mb.wells)
+                    for x, y in zip(ma.wells, mb.wells, strict=False)) and len(ma.wells) == len(mb.wells)
             and ma.mass.mass_kg == mb.mass.mass_kg)
 
 

@@ -455,7 +455,7 @@ def scaling_section(records=None) -> None:
         out()
         campaign_time_paragraph(records)
     out()
-    pairs = list(zip(*(strip_cells(r["cells"]) for r in sc["runs"])))
+    pairs = list(zip(*(strip_cells(r["cells"]) for r in sc["runs"]), strict=False))
     same = all(json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True) for a, b in pairs)
     rel = max((abs(a[k] - b[k]) / abs(a[k]) for a, b in pairs for k in ("zr_extreme_m", "roll_extreme_deg", "vm_m3")
                if isinstance(a.get(k), float) and isinstance(b.get(k), float) and a[k]), default=0.0)

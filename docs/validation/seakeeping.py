@@ -200,7 +200,7 @@ def fig2(info, ts):
     ax = fig.subplots(4, 1, sharex=True)
     for a, (key, lab, col) in zip(ax, (("heave_m", "heave [m]", "tab:green"), ("pitch_deg", "pitch [deg]\n(bow down +)", "tab:purple"),
                                        ("roll_deg", "roll [deg]\n(stbd down +)", "tab:red"),
-                                       ("wave_elevation_m", "wave elevation\nat midship [m]", "tab:gray"))):
+                                       ("wave_elevation_m", "wave elevation\nat midship [m]", "tab:gray")), strict=False):
         a.plot(ts["t_s"], ts[key], lw=0.5, color=col)
         a.set_ylabel(lab)
         mark_events(a, info)
@@ -223,8 +223,8 @@ DEFINITIONS = (("occurrences", "maxima of separate occurrences (engine, Table 1)
 def fig5(cases):
     fig = Figure(figsize=(11, 4 * len(cases)))
     axes = np.asarray(fig.subplots(len(cases), 2)).reshape(len(cases), 2)
-    for row, (info, _) in zip(axes, cases):
-        for ax, (key, label) in zip(row, DEFINITIONS):
+    for row, (info, _) in zip(axes, cases, strict=False):
+        for ax, (key, label) in zip(row, DEFINITIONS, strict=False):
             d = info["definitions"][key]
             x = np.asarray(d["maxima_m3"], float)
             if "ls_eta_m3" in d:

@@ -527,7 +527,7 @@ def pattern_markdown(paper_rows: list[dict], fairway_rows: list[dict]) -> list[s
         return "-" if p is None else ("yes" if p else "**no**")
 
     lines = ["| finding | paper | Fairway |", "|---|---|---|"]
-    for a, b in zip(paper_rows, fairway_rows):
+    for a, b in zip(paper_rows, fairway_rows, strict=False):
         lines.append(f"| {a['check']} | {mark(a['passed'])} ({a['detail']}) | {mark(b['passed'])} ({b['detail']}) |")
     return lines
 

@@ -128,7 +128,7 @@ def table2(res: dict[float, dict]) -> str:
         lines.append(f"| {label} | paper | " + " | ".join(fmt(v) for v in vals) + " |")
         lines.append("| | Fairway | " + " | ".join(fmt(v) for v in ours) + " |")
         small = 0.01 * max(abs(v) for v in vals)  # ratios to a near-zero entry say nothing
-        ratio = [fmt(o / p, 3) if abs(p) > small else "-" for o, p in zip(ours, vals)]
+        ratio = [fmt(o / p, 3) if abs(p) > small else "-" for o, p in zip(ours, vals, strict=False)]
         lines.append("| | Fairway/paper | " + " | ".join(ratio) + " |")
     return "\n".join(lines)
 
@@ -139,7 +139,7 @@ def ratio_summary(res: dict[float, dict]) -> str:
     out = []
     for key, (vals, unit, label) in PAPER.items():
         small = 0.01 * max(abs(v) for v in vals)
-        r = [float(res[y][key]) / unit / p for y, p in zip(PAPER_OFFSETS_M, vals) if abs(p) > small]
+        r = [float(res[y][key]) / unit / p for y, p in zip(PAPER_OFFSETS_M, vals, strict=False) if abs(p) > small]
         out.append(f"- {label.split(' [')[0]}: {min(r):.3f} to {max(r):.3f}")
     return "\n".join(out)
 

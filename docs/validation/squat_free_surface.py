@@ -216,7 +216,7 @@ def table2(out: list[str]) -> float:
     s0 = None
     worst = 0.0
     start = (0.0, 0.0)
-    for y, ref in zip(OFFSETS, TABLE2_S_MM):
+    for y, ref in zip(OFFSETS, TABLE2_S_MM, strict=False):
         r = fs.solve(y, 1.0, start=start)
         start = (r.sinkage_m, r.trim_rad)
         s0 = s0 or r.sinkage_m

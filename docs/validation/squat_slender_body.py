@@ -106,7 +106,7 @@ def main(argv=None) -> int:
     cp_own = 2 * abs(po["F3_N"]) / (RHO_SEA_WATER_KG_M3 * SPEED**2 * aw)
     predicted = (1 + k11) * (1 + cp_own)
 
-    paper = {k: dict(zip(PAPER_OFFSETS_M, vals)) for k, (vals, _, _) in PAPER.items()}
+    paper = {k: dict(zip(PAPER_OFFSETS_M, vals, strict=False)) for k, (vals, _, _) in PAPER.items()}
     t2_s = paper["sinkage_m"]  # mm
     tuck_mm = 1e3 * TUCK_CZ * v.definition["published"]["displacement_m3"] / L**2 * fr**2 / beta
     s_sb = {y: 1e3 * sb[y].sinkage_m for y in PAPER_OFFSETS_M}

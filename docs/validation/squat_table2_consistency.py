@@ -480,12 +480,12 @@ def conclusions(res, rows) -> list[str]:
     rad = c["rad"]
     Rs = sorted(rad[0.0])
     ex = [richardson(rad[y][Rs[-2]].sinkage_m, rad[y][Rs[-1]].sinkage_m, 2.0, 1.0) for y in OFFSETS_M]
-    dev = [(e / s - 1) * 100 for e, s in zip(ex, s_c)]
+    dev = [(e / s - 1) * 100 for e, s in zip(ex, s_c, strict=False)]
     line = (f"* The plainly truncated image sum converges to Fairway's image Green function. On the coarse mesh the "
             f"radius truncation at R = {Rs[-1]:g} m still misses "
-            + ", ".join(f"{(1 - rad[y][Rs[-1]].sinkage_m / s) * 100:.1f}" for y, s in zip(OFFSETS_M, s_c))
+            + ", ".join(f"{(1 - rad[y][Rs[-1]].sinkage_m / s) * 100:.1f}" for y, s in zip(OFFSETS_M, s_c, strict=False))
             + " % of the converged sinkage at 0/75/150/225 m, against "
-            + ", ".join(f"{(1 - rad[y][Rs[-2]].sinkage_m / s) * 100:.1f}" for y, s in zip(OFFSETS_M, s_c))
+            + ", ".join(f"{(1 - rad[y][Rs[-2]].sinkage_m / s) * 100:.1f}" for y, s in zip(OFFSETS_M, s_c, strict=False))
             + f" % at R = {Rs[-2]:g} m (error ~ 1/R); "
             f"Richardson in 1/R from those two radii gives the converged value to "
             + ", ".join(f"{d:+.2f}" for d in dev) + " %.")
@@ -495,7 +495,7 @@ def conclusions(res, rows) -> list[str]:
         s_m = [r["sinkage_m"] for r in med["conv"]]
         exm = [richardson(mr[y][mR[-2]].sinkage_m, mr[y][mR[-1]].sinkage_m, 2.0, 1.0) for y in OFFSETS_M]
         line += (f" Medium mesh, R = {mR[-2]:g} and {mR[-1]:g} m: "
-                 + ", ".join(f"{(e / s - 1) * 100:+.2f}" for e, s in zip(exm, s_m)) + " %.")
+                 + ", ".join(f"{(e / s - 1) * 100:+.2f}" for e, s in zip(exm, s_m, strict=False)) + " %.")
     out.append(line)
     rect = c["rect"][0.0]
     Ks = sorted({k[0] for k in rect})
@@ -519,13 +519,13 @@ def conclusions(res, rows) -> list[str]:
                + "---|" * 10)
     for mname, r_ in res.items():
         for lab, rs in near_table2(r_["rect"], r_["rad"]):
-            worst = max(abs(r.sinkage_m * 1e3 / t - 1) for r, t in zip(rs, T2_SINKAGE_MM))
+            worst = max(abs(r.sinkage_m * 1e3 / t - 1) for r, t in zip(rs, T2_SINKAGE_MM, strict=False))
             out.append(f"| {mname} | {lab} | " + " | ".join(_mm(r.sinkage_m) for r in rs) + f" | {worst * 100:.1f} % | "
                        + " | ".join(f"{r.sinkage_m / rs[0].sinkage_m:.3f}" for r in rs[1:])
                        + f" | {rs[0].F3_N * 1e-6 / T2_F3_MN[0]:.3f} | {rs[0].trim_rad * 1e6:.2f} |")
     for mname, r_ in res.items():
         sc_ = [r["sinkage_m"] for r in r_["conv"]]
-        worst = max(abs(s_ * 1e3 / t - 1) for s_, t in zip(sc_, T2_SINKAGE_MM))
+        worst = max(abs(s_ * 1e3 / t - 1) for s_, t in zip(sc_, T2_SINKAGE_MM, strict=False))
         out.append(f"| {mname} | converged | " + " | ".join(_mm(x) for x in sc_) + f" | {worst * 100:.1f} % | "
                    + " | ".join(f"{x / sc_[0]:.3f}" for x in sc_[1:])
                    + f" | {r_['conv'][0]['F3_N'] * 1e-6 / T2_F3_MN[0]:.3f} | {r_['conv'][0]['trim_rad'] * 1e6:.2f} |")
@@ -579,7 +579,7 @@ def verdict(res, rows) -> list[str]:
     ref = med if med is not None else c
     s_c = [r["sinkage_m"] * 1e3 for r in c["conv"]]
     s_r = [r["sinkage_m"] * 1e3 for r in ref["conv"]]
-    gap = [a - b for a, b in zip(s_r, T2_SINKAGE_MM)]
+    gap = [a - b for a, b in zip(s_r, T2_SINKAGE_MM, strict=False)]
     inc = [(s_r[i] - s_r[0]) for i in range(1, 4)]
     inc_t = [(T2_SINKAGE_MM[i] - T2_SINKAGE_MM[0]) for i in range(1, 4)]
     good = [r for r in rows[1:] if r[4][0] <= CLOSURE_BAD_M2]
@@ -608,7 +608,7 @@ def verdict(res, rows) -> list[str]:
                    + ("; " + ", ".join(r[0] for r in rows[1:] if r[4][0] > CLOSURE_BAD_M2) + " could not be used, see above"
                       if len(good) < len(rows) - 1 else "") + ".)\n")
     if all(k10):
-        w = max(abs(r.sinkage_m * 1e3 / t - 1) for r, t in zip(k10, T2_SINKAGE_MM))
+        w = max(abs(r.sinkage_m * 1e3 / t - 1) for r, t in zip(k10, T2_SINKAGE_MM, strict=False))
         line = ("**Consistent with a calculation that leaves out most of the canal's return flow.** "
                 "A plain truncation at the first natural cut - depth copies |k| <= 10 (images to +-393 m, about "
                 "one ship length, in depth) and only the first mirror image in each wall (M = 0) - gives "
@@ -630,8 +630,8 @@ def verdict(res, rows) -> list[str]:
     out.append(f"* The gap between the converged solution and Table 2 is nearly the same at every offset "
                f"({min(gap):.2f} - {max(gap):.2f} mm, medium), while the increments that the near wall adds "
                f"(s(y) - s(0): {', '.join(f'{a:.2f}' for a in inc)} mm converged, {', '.join(f'{a:.2f}' for a in inc_t)} "
-               f"mm in Table 2) agree to {min(b / a for a, b in zip(inc, inc_t)) * 100:.0f} - "
-               f"{max(b / a for a, b in zip(inc, inc_t)) * 100:.0f} %. A missing, nearly uniform return flow looks like "
+               f"mm in Table 2) agree to {min(b / a for a, b in zip(inc, inc_t, strict=False)) * 100:.0f} - "
+               f"{max(b / a for a, b in zip(inc, inc_t, strict=False)) * 100:.0f} %. A missing, nearly uniform return flow looks like "
                f"that; the walls' whole blockage in the converged solution, {s_r[0] - ref['open']['sinkage_m'] * 1e3:.2f} "
                "mm at the centre line (canal minus infinitely wide), is the size of the gap.")
     out.append("* The paper panels the canal wall and bottom, necessarily over a finite length it does not state. "

@@ -120,7 +120,7 @@ def squat_interpolation(quick: bool):
             err = {k: 0.0 for k in ("sinkage_m", "trim_rad", "heel_rad")}
             for z in mids:
                 s, t, ph = ls.at(np.array([z]))
-                for k, val in zip(err, (s[0], t[0], ph[0])):
+                for k, val in zip(err, (s[0], t[0], ph[0]), strict=False):
                     err[k] = max(err[k], abs(val - res[z][k]))
             smax = max(res[z]["sinkage_m"] for z in mids)
             rows.append((name, step, len(lv), len(mids), err["sinkage_m"], err["sinkage_m"] / smax,

@@ -173,8 +173,8 @@ def section_ochi(k):
     eps_grid = np.array([0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7])
     emp, emp_p, lo, hi = [], [], [], []
     for eps in eps_grid:
-        ye = np.array([ochi_extreme(v, t3 / p, t3, t3, eps) for v, p in zip(m0, tz)])
-        yp = np.array([ochi_extreme(v, n, 1000.0, t3, eps) for v, n in zip(m0_paper, n_paper)])
+        ye = np.array([ochi_extreme(v, t3 / p, t3, t3, eps) for v, p in zip(m0, tz, strict=False)])
+        yp = np.array([ochi_extreme(v, n, 1000.0, t3, eps) for v, n in zip(m0_paper, n_paper, strict=False)])
         a = int(np.sum(maxima > ye))
         b = int(np.sum(maxima > yp))
         ca, cb = clopper_pearson(a, k), clopper_pearson(b, k)

@@ -49,7 +49,7 @@ def main() -> None:
         out.append(f"| {h.name} | on the {h.on}, x = {h.x_aft_m:+.2f} to {h.x_fore_m:+.2f} m, {h.breadth_m:.2f} m wide, "
                    f"{h.height_m:.2f} m high, {'weathertight' if h.weathertight else 'not weathertight'}; counts in "
                    f"GZ: {'yes' if h.weathertight and h.on == 'deck' else 'no (IS Code 2008 B 3.6.2.6)'} |")
-    for w, ws in zip(a.wells, s["wells"]):
+    for w, ws in zip(a.wells, s["wells"], strict=False):
         ports = [q for q in w.freeing_ports if q.side == "port"]
         out.append(f"| well '{w.name}' | x = {w.x_aft_m:+.2f} to {w.x_fore_m:+.2f} m ({w.x_fore_m - w.x_aft_m:.2f} m), "
                    f"bulwark {w.bulwark.height_m:.2f} m |")

@@ -72,7 +72,7 @@ def test_plane_section_is_the_cut_of_clip_below(normal, offset, tri):
     np.testing.assert_array_equal(seg + nv, ref.segments)
     np.testing.assert_array_equal(pts, ref.mesh.vertices[nv:])
     # and the polygons drawn from either agree
-    for p, q in zip(chain_segments(seg, pts), ref.polygons()):
+    for p, q in zip(chain_segments(seg, pts), ref.polygons(), strict=True):
         np.testing.assert_array_equal(p, q)
 
 

@@ -111,6 +111,6 @@ def test_clip_returns_closed_cut_polygon():
     lid = 0.0
     for poly in half.polygons():
         cen = poly.mean(axis=0)
-        for a, b in zip(poly, np.roll(poly, -1, axis=0)):
+        for a, b in zip(poly, np.roll(poly, -1, axis=0), strict=True):
             lid += np.dot(np.cross(a - cen, b - cen) / 2, cen) / 3
     assert vol + lid == pytest.approx(L * B * D / 2, rel=1e-9)

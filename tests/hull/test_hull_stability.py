@@ -32,7 +32,7 @@ def section_gz(phi):
 
     def below(h):
         poly = []
-        for a, b in zip(pts, np.roll(pts, -1, axis=0)):
+        for a, b in zip(pts, np.roll(pts, -1, axis=0), strict=True):
             ina, inb = a[1] < h, b[1] < h
             if ina:
                 poly.append(a)

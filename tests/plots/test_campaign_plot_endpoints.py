@@ -31,7 +31,7 @@ def succeed(svc, job_id: str, *, histories: bool = True) -> dict:
     """Store the tiny campaign's rows as the workers would and mark the job succeeded."""
     tc = tiny_campaign()
     with session_scope(svc.settings) as s:
-        for cell, summary in zip(tc["campaign"].cells, tc["summaries"]):
+        for cell, summary in zip(tc["campaign"].cells, tc["summaries"], strict=False):
             s.add(CampaignCell(job_id=job_id, cell_index=cell.index, kg_m=cell.kg_m, hs_m=cell.hs_m, tz_s=cell.tz_s,
                                heading_deg=cell.heading_deg, summary=summary))
             for r, rec in enumerate(tc["records"][cell.index]):

@@ -89,7 +89,7 @@ def test_result_csv_is_one_row_per_offset_with_every_field(service):
     stored, _ = synthetic_study(OFFSETS, 1.0)
     assert [float(x["offset_m"]) for x in rows] == OFFSETS  # submitted order
     assert list(rows[0])[0] == "offset_m"
-    for got, want in zip(rows, stored["offsets"]):
+    for got, want in zip(rows, stored["offsets"], strict=True):
         assert set(got) == set(want)
         for k, v in want.items():
             if v is None:  # null (e.g. no critical speed in deep water): an empty cell

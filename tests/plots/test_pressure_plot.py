@@ -48,7 +48,7 @@ def test_every_panel_drawn_once_in_the_view_it_faces_with_its_own_cp(rows):
     facing = [n[:, 1] >= np.maximum(-n[:, 1], -n[:, 2]), -n[:, 1] > np.maximum(n[:, 1], -n[:, 2]),
               -n[:, 2] > np.maximum(n[:, 1], -n[:, 1])]
     drawn = 0
-    for panel, mask in zip(data.panels, facing):
+    for panel, mask in zip(data.panels, facing, strict=True):
         p = panel.patches
         drawn += len(p.values)
         assert sorted(p.values) == pytest.approx(sorted(want[mask]))

@@ -82,8 +82,8 @@ def test_allowable_speed_marks_the_model_limit_and_orders_the_formulas():
 def test_a_larger_keel_clearance_lowers_every_allowable_speed():
     lo = allowable_speed_data(*study(required_ukc_m=0.5)).panels[0]
     hi = allowable_speed_data(*study(required_ukc_m=2.0)).panels[0]
-    for a, b in zip(lo.series[:-1], hi.series[:-1]):
-        assert all(x > y for x, y in zip(a.y, b.y)), (a.label, a.y, b.y)
+    for a, b in zip(lo.series[:-1], hi.series[:-1], strict=True):
+        assert all(x > y for x, y in zip(a.y, b.y, strict=False)), (a.label, a.y, b.y)
 
 
 def test_allowable_speed_needs_a_required_keel_clearance():
@@ -112,9 +112,9 @@ def test_sinkage_versus_speed_scales_with_u2_and_the_shallow_water_factor(quanti
     fw_lin = [s for s in linear.series if s.source == FAIRWAY]
     fw_sh = [s for s in shallow.series if s.source == FAIRWAY]
     assert [s.label for s in fw_lin] == [f"{FAIRWAY}, offset {r['offset_m']:g} m" for r in rows]
-    for row, lin, sh in zip(rows, fw_lin, fw_sh):
+    for row, lin, sh in zip(rows, fw_lin, fw_sh, strict=True):
         assert lin.x[0] == 0 and lin.x[-1] < U_CAP and lin.x[-1] > 0.99 * U_CAP and len(lin.x) == 11
-        for u, a, b in zip(lin.x, lin.y, sh.y):
+        for u, a, b in zip(lin.x, lin.y, sh.y, strict=True):
             assert a == pytest.approx(row[key] * u * u, rel=1e-12)
             assert b == pytest.approx(row[key] * u * u / math.sqrt(1 - u * u / (G * H)), rel=1e-12)
         assert lin.color == sh.color  # the same offset in the same colour

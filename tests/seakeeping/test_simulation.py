@@ -35,7 +35,7 @@ def box_deck(mesh, cog, bulwark_m=0.5, ports=()):
     tops = []
     xs = np.linspace(-L / 2, L / 2, 21)
     for side in (1, -1):
-        for x0, x1 in zip(xs[:-1], xs[1:]):
+        for x0, x1 in zip(xs[:-1], xs[1:], strict=True):
             tops.append(Opening(np.array([(x0 + x1) / 2, side * B / 2, D + bulwark_m]) - cog, x1 - x0, math.inf, 0.6))
     return DeckModel(corners, mesh.is_triangle[top], tops, list(ports))
 

@@ -93,7 +93,7 @@ def synthetic_record(xi=0.6, eta_m3=3.0, n_events=60, seed=11):
     t = np.arange(0.0, 1020.0 + dt / 2, dt)
     vol = np.zeros_like(t)
     starts = np.linspace(30.0, 1000.0, n_events)
-    for t0, p in zip(starts, peaks):
+    for t0, p in zip(starts, peaks, strict=True):
         k = (t >= t0) & (t <= t0 + 4.0)
         vol[k] = p * (1.0 - np.abs(t[k] - t0 - 2.0) / 2.0)
     n = t.size

@@ -19,7 +19,7 @@ def deck():
     tops = []
     xs = np.linspace(-L / 2, L / 2, 11)
     for side in (1, -1):
-        for x0, x1 in zip(xs[:-1], xs[1:]):
+        for x0, x1 in zip(xs[:-1], xs[1:], strict=True):
             tops.append(Opening(np.array([(x0 + x1) / 2, side * B / 2, D + 0.6]) - COG, x1 - x0, math.inf, 0.6))
     ports = [Opening(np.array([x, s * B / 2, D + 0.05]) - COG, 1.2, 0.3, 0.6, non_return=(x > 0))
              for x in (-5.0, 3.0) for s in (1, -1)]

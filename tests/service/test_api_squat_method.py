@@ -214,7 +214,7 @@ def test_lifting_study_through_the_api_and_the_worker(service, real_solver):
                     "Y_prime_cross_flow", "N_prime_cross_flow", "F2_total_N", "F6_total_Nm", "Y_prime_total",
                     "N_prime_total")
     assert len(res["offsets"]) == 2
-    for got, want in zip(res["offsets"], direct["results"]):
+    for got, want in zip(res["offsets"], direct["results"], strict=True):
         assert got["method"] == "lifting" and got["drift_deg"] == 5.0
         assert set(want) <= set(got)
         for k in (*lifting_keys, "F2_N", "F6_Nm", "sinkage_m", "allowable_speed_m_s"):

@@ -105,7 +105,7 @@ def test_sigkilled_campaign_worker_rows_once_and_summary_undisturbed(tmp_path, h
             assert realisation_rows(env, job_id) == expected_rows(body)  # each exactly once, its own seed
             cells = get(api, "alpha", f"{job_id}/cells").json()["items"]
             assert len(reference) == len(cells) == 2
-            for got, want in zip(cells, reference):
+            for got, want in zip(cells, reference, strict=True):
                 assert {k: v for k, v in got.items() if k != "index"} == {
                     k: v for k, v in want.items() if k != "index"}
             # later reaper scans leave it alone

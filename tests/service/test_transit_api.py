@@ -254,7 +254,7 @@ def test_plan_through_the_api_and_the_worker(svc):
     assert res["windows"] == direct["windows"] and res["windows"]
     assert res["n_departures"] == len(direct["departures"]) == 37
     assert 0 < res["n_go"] == sum(d["go"] for d in direct["departures"]) < 37
-    for got, want in zip(res["legs"], direct["legs"]):
+    for got, want in zip(res["legs"], direct["legs"], strict=False):
         assert got["squat"] == want["squat"] and got["name"] == want["name"]
         assert got["window_min_net_ukc_m"] < got["window_max_net_ukc_m"]
     page = svc.client.get(f"{PATH}/{job_id}/departures", params={"page_size": 10}, headers=svc.h()).json()
@@ -295,7 +295,7 @@ def _check_files(svc, job_id, res, direct):
     assert len(rows) == len(direct["departures"])
     assert list(rows[0]) == ["index", "departure_utc", "p_touch", "expected_touches", "min_net_ukc_m",
                              "limiting_leg", "limiting_keel_point", "limiting_time_utc", "touch_leg", "go"]
-    for i, (row, want) in enumerate(zip(rows, direct["departures"])):
+    for i, (row, want) in enumerate(zip(rows, direct["departures"], strict=True)):
         assert int(row["index"]) == i and row["departure_utc"] == want["departure_utc"]
         assert float(row["p_touch"]) == want["p_touch"] and float(row["min_net_ukc_m"]) == want["min_net_ukc_m"]
         assert row["go"] == ("true" if want["go"] else "false")
@@ -309,10 +309,10 @@ def _check_files(svc, job_id, res, direct):
 
     legs = list(csv.DictReader(io.StringIO(get("legs.csv").text)))
     assert [leg["name"] for leg in legs] == ["a", "b"]
-    for row, want, got in zip(legs, direct["legs"], res["legs"]):
+    for row, want, got in zip(legs, direct["legs"], res["legs"], strict=False):
         assert float(row["length_m"]) == want["length_m"] and float(row["charted_depth_m"]) == want["charted_depth_m"]
         assert float(row["window_min_net_ukc_m"]) == got["window_min_net_ukc_m"]
-        solved = [(z, r) for z, r in zip(want["squat"]["levels_m"], want["squat"]["results"]) if "refused" not in r]
+        solved = [(z, r) for z, r in zip(want["squat"]["levels_m"], want["squat"]["results"], strict=True) if "refused" not in r]
         assert [float(z) for z in row["squat_levels_m"].split(";")] == [z for z, _ in solved]
         assert [float(x) for x in row["sinkage_max_m"].split(";")] == [r["sinkage_max_m"] for _, r in solved]
         assert row["hs_m"] == "" and row["sigma_bow_m"] == ""  # no waves on these legs

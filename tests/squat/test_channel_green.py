@@ -54,9 +54,9 @@ def test_quadrupole_equals_extrapolated_image_sum():
         Y, Z = np.meshgrid(ys, zs, indexing="ij")
         return np.sum(1 / np.sqrt((x[0] - c[0]) ** 2 + (x[1] - Y) ** 2 + (x[2] - Z) ** 2))
 
-    ours = sum(wi * total_green(x, ci, h, W, y0) for wi, ci in zip(w, cs))
-    b1 = sum(wi * brute(ci, 30, 300) for wi, ci in zip(w, cs))
-    b2 = sum(wi * brute(ci, 60, 600) for wi, ci in zip(w, cs))
+    ours = sum(wi * total_green(x, ci, h, W, y0) for wi, ci in zip(w, cs, strict=True))
+    b1 = sum(wi * brute(ci, 30, 300) for wi, ci in zip(w, cs, strict=True))
+    b2 = sum(wi * brute(ci, 60, 600) for wi, ci in zip(w, cs, strict=True))
     richardson = 2 * b2 - b1
     assert abs(b2 - ours) > 5 * abs(richardson - ours)  # the truncated sum is visibly worse
     assert ours == pytest.approx(richardson, abs=2e-5)

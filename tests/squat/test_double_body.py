@@ -97,7 +97,7 @@ def test_mirror_rows_and_far_log_modes_equal_the_full_assembly(width):
     full.use_symmetry = full.use_far_log_modes = False
     fast = DoubleBodySolver(m, canal)
     assert fast.mirror_map is not None and not np.array_equal(fast.mirror_map, np.arange(m.n_panels))
-    for a, b in zip(full.own_matrices(), fast.own_matrices()):
+    for a, b in zip(full.own_matrices(), fast.own_matrices(), strict=True):
         assert np.abs(a - b).max() < 1e-13 * np.abs(a).max()
     for y in ([0.0, 12.0] if math.isfinite(width) else [0.0]):
         fa, fb = full.solve(offset_m=y).forces(1000.0), fast.solve(offset_m=y).forces(1000.0)
@@ -133,7 +133,7 @@ def test_own_block_with_wall_periods_in_low_rank_equals_the_full_assembly(width)
     P, tri, C, N, A, SZ = split._arrays
     low = periodic_wall_low_rank(C, N, A, 8.0, width, 1e-9, m.n_panels // 10)
     assert (low is None) == (width == 22.0)
-    for a, b in zip(full.own_matrices(), split.own_matrices()):
+    for a, b in zip(full.own_matrices(), split.own_matrices(), strict=True):
         assert np.abs(a - b).max() < 1e-9 * np.abs(a).max()
     fa, fb = full.solve(offset_m=0.0).forces(1000.0), split.solve(offset_m=0.0).forces(1000.0)
     assert np.abs(fa - fb).max() < 1e-8 * np.abs(fa).max()

@@ -190,7 +190,7 @@ def test_speed_squared_growth_at_low_speed(name):
 
 def test_tuck_grows_faster_than_u_squared_in_shallow_water():
     s = [tuck(mega(u)).sinkage_max_m / u**2 for u in (1.0, 3.0, 5.0, 7.0)]
-    assert all(b > a for a, b in zip(s, s[1:]))
+    assert all(b > a for a, b in zip(s, s[1:], strict=False))
     f = 7.0 / math.sqrt(9.81 * 19.65)
     assert s[-1] / s[0] == pytest.approx(math.sqrt(1 - (1 / math.sqrt(9.81 * 19.65)) ** 2) / math.sqrt(1 - f**2))
 

@@ -175,7 +175,7 @@ def test_dtc_sternpost_sheds_behind_the_propeller_boss_not_through_it(hull_data_
     assert te.strip_height_m.sum() > 0.7 * v.draft_m
     V = wet.vertices
     centre = V[np.abs(V[:, 1]) < 1e-6 * v.lpp_m]
-    for a, b in zip(te.a_m, te.b_m):  # nothing of the centre-plane profile behind a strip's start
+    for a, b in zip(te.a_m, te.b_m, strict=True):  # nothing of the centre-plane profile behind a strip's start
         z0, z1 = sorted((a[2], b[2]))
         at = centre[(centre[:, 2] > z0 + 1e-6) & (centre[:, 2] < z1 - 1e-6)]
         assert np.all(at[:, 0] >= min(a[0], b[0]) - 1e-6 * v.lpp_m)
@@ -275,7 +275,7 @@ def test_edge_gradient_of_a_constant_is_zero_and_the_cut_keeps_its_jump(wig):
     from solvers.squat.lifting import EdgeGradient
 
     te = find_trailing_edge(wig, "wigley")
-    g = EdgeGradient(wig, list(zip(te.port, te.starboard)))
+    g = EdgeGradient(wig, list(zip(te.port, te.starboard, strict=True)))
     assert np.abs(g.apply(np.full(wig.n_panels, 3.0))).max() < 1e-12
     # a potential odd across the centre plane: at the keel and stem the edge value is shared (zero), so the
     # panels there see the flow round the edge; across the cut each Kutta panel keeps its own value

@@ -137,7 +137,7 @@ def test_wide_canal_tends_to_open_water():
     open_f3 = slender_body_forces(c, h).F3_N
     walls = [abs(slender_body_forces(c, h, W).F3_N - open_f3) / abs(open_f3) for W in (200.0, 1e3, 1e4, 1e5)]
     assert walls[0] > 1e-2
-    assert all(a > b for a, b in zip(walls, walls[1:]))
+    assert all(a > b for a, b in zip(walls, walls[1:], strict=False))
     assert walls[-1] < 1e-6
 
 

@@ -35,7 +35,7 @@ def seed_study():
 
 def test_table2_signs_reproduce_the_papers_sinkage_and_trim():
     """Our sign conventions applied to the paper's own forces give its sinkage/trim."""
-    for f3, f5, s_ref, t_ref in zip(T2_F3_N, T2_F5_NM, T2_SINKAGE_M, T2_TRIM_RAD):
+    for f3, f5, s_ref, t_ref in zip(T2_F3_N, T2_F5_NM, T2_SINKAGE_M, T2_TRIM_RAD, strict=True):
         s, t = sinkage_trim(f3, f5, 16902.0, -277919.0, 1.38e8)
         assert s == pytest.approx(s_ref, rel=0.015)
         assert t == pytest.approx(t_ref, rel=0.03)
@@ -72,7 +72,7 @@ def test_seed_case_against_table2(seed_study):
     "reproduces Table 2 (docs/validation/squat.md, squat_table2_consistency.md, squat_slender_body.md). strict: this "
     "test fails the suite if the sinkage comes back within 20 %"))
 def test_seed_case_absolute_sinkage_within_20_percent_of_table2(seed_study):
-    for x, ref in zip(seed_study["results"], T2_SINKAGE_M):
+    for x, ref in zip(seed_study["results"], T2_SINKAGE_M, strict=True):
         assert x["sinkage_m"] == pytest.approx(ref, rel=0.20)
 
 
@@ -188,5 +188,5 @@ def test_allowable_speed_curve_to_the_wall_margin():
     assert limit >= u[0] >= u[1] > u[2] > 0
     why = [c["allowable_speed_limited_by"] for c in out["curve"]]
     assert why[2] == "keel_clearance" and all(w in ("keel_clearance", "speed_limit") for w in why)
-    assert all((w == "speed_limit") == (x == limit) for w, x in zip(why, u))
+    assert all((w == "speed_limit") == (x == limit) for w, x in zip(why, u, strict=True))
     assert out["curve"][2]["side_force_at_allowable_N"] > 0

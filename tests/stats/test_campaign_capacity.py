@@ -107,7 +107,7 @@ def test_table1_text_marks_a_vm_beyond_the_capacity_and_the_cli_explains_it(caps
                            tables=({"name": "Baltic", "loadings_kg_m": [2.24],
                                     "sea_states": [{"hs_m": 2.0, "tz_s": 6.0}, {"hs_m": 3.0, "tz_s": 6.0}]},))
     summ = [summarise_cell(camp, c, [dict(r, cell_index=c.index) for r in heavy_records(cap)])
-            for c, cap in zip(cells, (20.0, 1e6))]
+            for c, cap in zip(cells, (20.0, 1e6), strict=True)]
     (m,) = table1_matrices(camp, summ)
     beyond, within = m["cells"][0]
     assert beyond["text"].endswith(f"20.0{VM_BEYOND_CAPACITY_MARK}") and beyond["vm_capacity_bound"] is True

@@ -106,7 +106,7 @@ def test_ochi_extreme_has_exceedance_eps_on_long_gaussian_records():
         tz.append(r.tz_s)
     maxima = np.array(maxima)
     for eps in (0.1, 0.3, 0.6):
-        ye = np.array([ochi_extreme(v, t / p, t, t, eps) for v, p in zip(m0, tz)])
+        ye = np.array([ochi_extreme(v, t / p, t, t, eps) for v, p in zip(m0, tz, strict=True)])
         p_hat = np.mean(maxima > ye)
         p = -math.expm1(-eps)
         assert abs(p_hat - p) < 3 * math.sqrt(p * (1 - p) / k), (eps, p_hat, p)

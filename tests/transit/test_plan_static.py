@@ -97,7 +97,7 @@ def test_windows_are_where_the_tide_clears_the_static_criterion(solved):
     enter = dep + 4000.0 / 4.0 - LAG2
     leave = enter + 6000.0 / 3.0
     expected = []
-    for a, b in zip(enter, leave):
+    for a, b in zip(enter, leave, strict=True):
         ts = np.concatenate([np.arange(a, b, 1.0), [b]])
         expected.append(bool(tr.tide.level_m(ts).min() >= Z_STAR))
     got = [d["go"] for d in out["departures"]]
