@@ -96,7 +96,7 @@ def main(argv=None) -> int:
                 # realisation tasks already sent run without a new claim), then a random moment later
                 attempt = kills[-1]["attempts"] if kills else 0
                 done = kills[-1]["done"] if kills else -1
-                job = wait(api, "alpha", job_id, lambda j: j["status"] in TERMINAL or (
+                job = wait(api, "alpha", job_id, lambda j, attempt=attempt, done=done: j["status"] in TERMINAL or (
                     j["status"] == "running" and (j["attempts"] > attempt or j["progress"]["done"] > done)),
                     args.timeout_s, tuple(procs))
                 delay = rng.uniform(0.0, 5.0)

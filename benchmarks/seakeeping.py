@@ -115,7 +115,7 @@ def term_split(arrays, states, reps=20):
         rot = stepper._rotation(y[3], y[4], y[5])
         pos = y[:3].copy()
         amp = sea.amp * stepper._ramp(t, sea.ramp_s)
-        for i in range(n):
+        for _i in range(n):
             work.cache_key[0] = np.nan  # no reuse of the row-0 coefficients: the cost of a first stage
             m0, coef0 = stepper.froude_krylov(t, pos, rot, amp, sea, ship, work)
         return m0, coef0
@@ -123,7 +123,7 @@ def term_split(arrays, states, reps=20):
     @njit
     def diffraction_loop(n, t, sea):
         f = np.zeros(6)
-        for i in range(n):
+        for _i in range(n):
             stepper.diffraction(t, 1.0, sea, f)
         return f
 
@@ -131,7 +131,7 @@ def term_split(arrays, states, reps=20):
     def radiation_loop(n, y, ship):
         f = np.zeros(6)
         dz = np.zeros(ship.rad_a.shape[0])
-        for i in range(n):
+        for _i in range(n):
             stepper.radiation(y, ship, f, dz)
         return f
 
@@ -144,7 +144,7 @@ def term_split(arrays, states, reps=20):
         m_deck = np.empty((6, 6))
         dvols = np.zeros(max(ship.n_wells, 1))
         v = 0.0
-        for i in range(n):
+        for _i in range(n):
             v += stepper.water_on_deck(t, y, max(y[y.shape[0] - max(ship.n_wells, 1)], 0.0), pos, rot, amp, m0,
                                        coef0, sea, ship, f, m_deck, dvols)
         return v
@@ -152,7 +152,7 @@ def term_split(arrays, states, reps=20):
     @njit
     def derivative_loop(n, t, y, sea, ship, work):
         out = np.empty(y.shape[0])
-        for i in range(n):
+        for _i in range(n):
             work.cache_key[0] = np.nan
             stepper.derivative(t, y, sea, ship, work, out)
         return out

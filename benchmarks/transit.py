@@ -42,7 +42,7 @@ def twenty_legs(d: dict) -> dict:
     d = copy.deepcopy(d)
     legs = []
     for k in range(5):
-        for j, leg in enumerate(d["route"]):
+        for _j, leg in enumerate(d["route"]):
             leg = copy.deepcopy(leg)
             leg["name"] = f"{leg['name']} {k + 1}"
             leg["length_m"] = leg["length_m"] * (0.25 + 0.05 * k)

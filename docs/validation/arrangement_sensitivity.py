@@ -89,8 +89,9 @@ def head_sea_growth(base, cache_dir, duration_s) -> None:
     r = got["r"]
     t, m = r.t_s, r.motions
     dt = float(t[1] - t[0])
+    fate = f"capsized at {rec['capsize_time_s']:.0f} s" if rec["capsized"] else "no capsize"
     say(f"Head-sea roll of `fishing-24` ({cell.table}, (Hs, Tz) (3, 6), 180 deg, realisation 0, "
-        f"{'capsized at %.0f s' % rec['capsize_time_s'] if rec['capsized'] else 'no capsize'}; a campaign of this "
+        f"{fate}; a campaign of this "
         "one cell, so its seed is not one of the table's): a long-crested head sea on a symmetric hull has no "
         "roll excitation of its own; the roll can only grow from a small asymmetry of the computed loads, and "
         "it does, at the roll period, while the ship heaves and pitches:")

@@ -463,8 +463,8 @@ def service_figures_section(cases):
     out()
     for info, ts in cases:
         cell, maxima, history = stored_cell(info, ts)
-        for kind, make in (("time-history", lambda: time_history_data(history, cell)),
-                           ("weibull", lambda: weibull_data(cell, maxima))):
+        for kind, make in (("time-history", lambda history=history, cell=cell: time_history_data(history, cell)),
+                           ("weibull", lambda cell=cell, maxima=maxima: weibull_data(cell, maxima))):
             for line in service_figure_markdown(make, HERE / f"seakeeping.service-{info['name']}-{kind}.png",
                                                 f"{info['name']} (cell {info['cell_index']}), `{kind}`"):
                 out(line)

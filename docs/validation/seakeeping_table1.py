@@ -366,7 +366,7 @@ def capsize_count_markdown(paper: list[PaperTable], runs: list[tuple], goal_rati
         n = capsize_counts(paper, matrices, records)
         total = n["paper"] + n["paper_inferred"]
 
-        def judged(k):
+        def judged(k, total=total):
             if k is None:
                 return "-"
             ok = within_ratio(k, total, goal_ratio)

@@ -175,7 +175,7 @@ def critical(out: list[str]) -> None:
         ul_held = schijf_critical_speed_m_s(W * h, W - B, am)
         sw = ShallowWaterSolver(wet, lambda y: np.full_like(y, h), -W / 2, W / 2, L, B, 0.0, ShallowWaterGrid())
 
-        def held_ok(U):
+        def held_ok(U, sw=sw):
             try:
                 lid = sw.solve(U, free_surface=False)
                 sw.solve(U, free_surface=True, phi0=lid.phi_m2_s.ravel())
@@ -185,14 +185,14 @@ def critical(out: list[str]) -> None:
 
         fs = FreeSurfaceSquatSolver(hull, T, ship, RectangularCanal(W, h), MESH_DENSITIES["coarse"], ShallowWaterGrid())
 
-        def free_ok(U):
+        def free_ok(U, fs=fs):
             try:
                 fs.solve(0.0, U, enforce_limit=False)
                 return True
             except (ChokedFlowError, ValueError):
                 return False
 
-        def bisect(ok, lo, hi):
+        def bisect(ok, lo, hi, ul=ul):
             while hi - lo > 2e-3 * ul:
                 mid = 0.5 * (lo + hi)
                 lo, hi = (mid, hi) if ok(mid) else (lo, mid)

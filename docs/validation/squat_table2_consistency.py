@@ -362,7 +362,7 @@ def study_real_lines(out: list[str]) -> list:
                "the same for the exact clip of the hull at the waterline.\n")
     out.append("| hull | scale factors x, y, z | V [m^3] | C_b | C_wp | LCB [% Lpp] | LCF [% Lpp] | I_f [1e8 m^4] | panels "
                "| closure panels / clip [m^2] |\n|---|---|---|---|---|---|---|---|---|---|")
-    for label, v0, hs0, hs, st in rows:
+    for label, v0, _hs0, hs, st in rows:
         f = (L / v0.lpp_m, B / v0.beam_m, T / v0.draft_m)
         out.append(f"| {label} | {f[0]:.4g}, {f[1]:.4g}, {f[2]:.4g} | {hs.displacement_m3:.0f} | "
                    f"{hs.displacement_m3 / (L * B * T):.4f} | {hs.waterplane_area_m2 / (L * B):.4f} | "
@@ -377,7 +377,7 @@ def study_real_lines(out: list[str]) -> list:
                "s(0) x V_paper / V | (s/V) rel. mega-jumbo | s(0) / Table 2 | s(0) x V_paper/V / Table 2 |\n|---|"
                + "---|" * 11)
     ref = rows[0][3].displacement_m3, rows[0][4]["results"][0]["sinkage_m"]
-    for label, v0, hs0, hs, st in rows:
+    for label, _v0, _hs0, hs, st in rows:
         rs = st["results"]
         s0 = rs[0]["sinkage_m"]
         V = hs.displacement_m3

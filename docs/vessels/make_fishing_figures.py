@@ -45,7 +45,7 @@ def lines_figure(vessel, path: Path):
     L = p.lpp_m
     fig, axes = plt.subplots(3, 1, figsize=(10, 11), gridspec_kw={"height_ratios": [1.2, 1.0, 1.0]})
     ax = axes[0]
-    for k, x0 in enumerate(np.linspace(-0.5 * L, 0.5 * L, 21)):
+    for _k, x0 in enumerate(np.linspace(-0.5 * L, 0.5 * L, 21)):
         r = form.port_ring(float(x0), 24, 6, 8)
         side = r[: 24 + 6 + 1]
         sign = 1.0 if x0 >= 0 else -1.0  # body plan: fore body right, aft body left

@@ -119,9 +119,9 @@ def test_deck_sheer_camber_and_bulwark(fishing24):
     assert b.top_m[0, 0] == b.x_aft_m and b.top_m[-1, 0] == b.x_fore_m
 
 
-@pytest.mark.parametrize("L, l, h, rule, expected", [
+@pytest.mark.parametrize("L, well_m, h, rule, expected", [
     (24.6, 10.0, 1.0, "fishing", 0.07 * 10.0),
-    (24.6, 23.3, 1.0, "fishing", 0.07 * 0.7 * 24.6),       # l capped at 0.7 L
+    (24.6, 23.3, 1.0, "fishing", 0.07 * 0.7 * 24.6),       # the well length capped at 0.7 L
     (18.0, 10.0, 1.0, "fishing", 0.0525 * 10.0),          # K interpolated 12 m -> 24 m
     (10.0, 5.0, 1.0, "fishing", 0.035 * 5.0),
     (100.0, 15.0, 1.0, "load_line", 0.7 + 0.035 * 15.0),
@@ -129,8 +129,8 @@ def test_deck_sheer_camber_and_bulwark(fishing24):
     (24.6, 10.0, 1.5, "fishing", 0.7 + 0.004 * 10.0 * 3),  # 0.3 m over 1.2 m
     (24.6, 10.0, 0.6, "fishing", 0.7 - 0.004 * 10.0 * 3),  # 0.3 m under 0.9 m
 ])
-def test_freeing_port_area_rule(L, l, h, rule, expected):
-    assert required_freeing_port_area_m2(l, L, h, rule) == pytest.approx(expected, rel=1e-12)
+def test_freeing_port_area_rule(L, well_m, h, rule, expected):
+    assert required_freeing_port_area_m2(well_m, L, h, rule) == pytest.approx(expected, rel=1e-12)
 
 
 def test_catalogue_freeing_ports_meet_the_rule(fishing24):

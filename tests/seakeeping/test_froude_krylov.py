@@ -79,7 +79,7 @@ def test_local_expansion_equals_the_direct_sums(fk, seed):
     rng = np.random.default_rng(seed)
     scale_f = RHO * G * L * B * T
     n_skipped = n_above = n_sure = n_below = 0
-    for trial in range(4):
+    for _trial in range(4):
         sea = _random_sea(rng, int(rng.integers(20, 150)), rng.uniform(0, 2 * math.pi))
         waves = WaveField(sea, speed_m_s=rng.uniform(0, 4))
         assert waves.long_crested

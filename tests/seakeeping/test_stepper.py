@@ -64,7 +64,7 @@ def test_compiled_derivative_equals_the_python_one_on_random_states(model, sea):
               stepper.work_arrays(model, waves))
     n = 12 + dyn.n_rad + 1
     wet_deck = 0
-    for trial in range(40):
+    for _trial in range(40):
         y = np.zeros(n)
         y[:3] = model.rest_position_m + rng.normal(0, [1.0, 0.5, 0.5])
         y[3:6] = rng.normal(0, [0.4, 0.08, 0.2])

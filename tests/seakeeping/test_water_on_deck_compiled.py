@@ -49,7 +49,7 @@ def test_compiled_rate_and_loads_equal_the_methods(deck, seed):
         amp, kx, ph = rng.uniform(0.5, 2.5), rng.uniform(0.1, 0.5), rng.uniform(0, 6)
         base = D - COG[2] + pos[2] + rng.normal(0, 0.8)
 
-        def outside(pts):
+        def outside(pts, base=base, amp=amp, kx=kx, ph=ph):
             return base + amp * np.cos(kx * pts[:, 0] + 0.3 * pts[:, 1] + ph)
 
         dv_ref, f_ref = reference(deck, vol, pos, rot, nu, acc, outside)

@@ -83,7 +83,7 @@ def test_serve_restarts_a_killed_worker_and_health_follows_the_heartbeats(tmp_pa
         # a new worker (another process) starts, and its pool process beats; the old pool process,
         # orphaned, stops beating and is seen dead after the heartbeat timeout (6 s here)
         second = wait_for(lambda: (pid := _worker_or_none(serve.popen.pid)) not in (None, first) and pid, 30, serve)
-        new_pool = wait_for(lambda: alive_pool_pids(env) & set(children(second)), 120, serve)
+        wait_for(lambda: alive_pool_pids(env) & set(children(second)), 120, serve)
         wait_for(lambda: not (alive_pool_pids(env) & old_pool), 30, serve)
         assert healthz(base)["workers"]["alive"] == 1
         assert "restarting it" in serve.tail(100_000)

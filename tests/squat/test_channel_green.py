@@ -72,7 +72,7 @@ def test_closed_form_far_remainders_match_the_general_one():
         for x, c in [(np.array([150.0, 20, -5]), np.array([-10.0, -3, -12])),
                      (np.array([-120.0, 5, -1]), np.array([10.0, -20, -16]))]:
             v, d, ok = own_family_far(x, c, n, kind, h, W)
-            def r(cc):
+            def r(cc, x=x, kind=kind, h=h, W=W, ch=ch, cw=cw):
                 return remainder_w(x, cc, kind, h, W, 0.0, ch, cw, 1, True)
             assert ok and v == pytest.approx(r(c), abs=1e-12)
             assert d == pytest.approx((r(c + 1e-4 * n) - r(c - 1e-4 * n)) / 2e-4, rel=1e-6)

@@ -68,7 +68,7 @@ def rect_results():
 
 
 def test_open_canal_agrees_with_the_image_solver(rect_results):
-    for y, (fi, fp) in rect_results.items():
+    for _y, (fi, fp) in rect_results.items():
         assert fp[2] == pytest.approx(fi[2], rel=2e-3)  # sinkage force
     fi, fp = rect_results[8.0]
     assert fp[1] == pytest.approx(fi[1], rel=0.015)  # bank suction (default panelling: -0.6 %)
