@@ -26,8 +26,8 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
+from .. import squat  # looked up at call time: the tests replace squat.run_squat_study
 from ..errors import InputError
-from ..squat import run_squat_study
 
 SQUAT_CACHE_VERSION = 1
 #: Lattice levels leaving less water than this under the deepest draught are not solved (m).
@@ -136,8 +136,8 @@ def solve_level(vessel, vessel_fp: str, draught_m: float, gm_m: float, canal: di
             return got["result"]
     v = replace(vessel, draft_m=draught_m, gm_m=gm_m, kg_m=None)
     try:
-        study = run_squat_study(v, canal, [offset_m], speed_m_s=speed_m_s, gm_m=gm_m, mesh=options.mesh,
-                                method=options.method, free_surface=options.free_surface, rho_kg_m3=rho_kg_m3)
+        study = squat.run_squat_study(v, canal, [offset_m], speed_m_s=speed_m_s, gm_m=gm_m, mesh=options.mesh,
+                                      method=options.method, free_surface=options.free_surface, rho_kg_m3=rho_kg_m3)
         r = study["results"][0]
         result = {k: (None if r.get(k) is None else float(r[k])) for k in FIELDS}
     except InputError as exc:
