@@ -257,7 +257,8 @@ def close_top(mesh: Mesh, field: str = "hull.mesh") -> tuple[Mesh, int]:
         q = np.roll(p, -1, axis=0)
         cross = (p[:, 0] - c[0]) * (q[:, 1] - c[1]) - (p[:, 1] - c[1]) * (q[:, 0] - c[0])
         if np.any(cross < -1e-12 * np.abs(cross).max()):
-            raise InputError(field, f"{mesh.name}: the opening at the top (z = {c[2]:.4g} m) is not star-shaped about its "
+            raise InputError(field, f"{mesh.name}: the opening at the top (z = {c[2]:.4g} m) is "
+                                    "not star-shaped about its "
                                     "centroid; close the mesh before importing it")
         verts.append(c[None, :])
         ci = n_new
@@ -307,7 +308,8 @@ def clean_mesh(mesh: Mesh, report: MeshReport | None = None, *, mirror_half: boo
         raise InputError(field, f"{mesh.name}: no valid facets left after removing degenerate ones")
     check_mesh(m, r)
     if r.n_nonmanifold_edges:
-        raise InputError(field, f"{mesh.name}: {r.n_nonmanifold_edges} edges shared by more than two facets (non-manifold surface)")
+        raise InputError(field, f"{mesh.name}: {r.n_nonmanifold_edges} edges shared by more than two "
+                                "facets (non-manifold surface)")
     if not r.consistent_orientation:
         m, n_flip = orient_consistently(m, field)
         r.say(f"{n_flip} facets were oriented against their neighbours: flipped to agree")
@@ -319,7 +321,8 @@ def clean_mesh(mesh: Mesh, report: MeshReport | None = None, *, mirror_half: boo
         p = m.vertices[oe[0]].mean(axis=0)
         raise InputError(field, (f"{mesh.name}: mesh is open: {len(oe)} boundary edges not on the centre plane y = 0 "
                                  f"nor on the top plane (first near x={p[0]:.4g}, y={p[1]:.4g}, z={p[2]:.4g}); "
-                                 "a hull must be closed, or open only at y = 0 (a half) or at its top (a wetted surface)"))
+                                 "a hull must be closed, or open only at y = 0 (a half) or at "
+                                 "its top (a wetted surface)"))
     piece = face_components(m)
     n_pieces = int(piece.max()) + 1
     if n_pieces == 1:
@@ -381,10 +384,12 @@ def check_units(mesh: Mesh, expected_length_m: float | None, report: MeshReport 
             for _unit, f in (("mm", 1e-3),):
                 if abs(np.log(ratio / f)) < 0.4:
                     hint = "; the file is probably 1000x too small (in km?) or the scale is wrong"
-            raise InputError(field, f"{mesh.name}: hull length {length:.6g} m is {ratio:.4g} x the stated lpp {expected_length_m:g} m{hint}")
+            raise InputError(field, f"{mesh.name}: hull length {length:.6g} m is {ratio:.4g} x the stated lpp "
+                                    f"{expected_length_m:g} m{hint}")
     else:
         lo, hi = PLAUSIBLE_LENGTH_M
         if not lo <= length <= hi:
-            raise InputError(field, f"{mesh.name}: hull length {length:.6g} m is outside the plausible {lo:g}-{hi:g} m; wrong units or scale?")
+            raise InputError(field, f"{mesh.name}: hull length {length:.6g} m is outside the plausible "
+                                    f"{lo:g}-{hi:g} m; wrong units or scale?")
     if report is not None:
         report.extent_m = [float(x) for x in np.ptp(mesh.vertices, axis=0)]

@@ -243,7 +243,8 @@ def hydrostatics(mesh: Mesh, draft_m: float, heel_rad: float = 0.0, trim_rad: fl
     trim_rad = require_finite("trim_rad", trim_rad)
     cut = clip_at_waterline(mesh, draft_m, heel_rad, trim_rad)
     if len(cut.segments) == 0 and cut.mesh.n_panels == mesh.n_panels:
-        raise InputError("draft_m", f"the waterline at draft {draft_m:g} m (heel {heel_rad:g} rad, trim {trim_rad:g} rad) "
+        raise InputError("draft_m", f"the waterline at draft {draft_m:g} m (heel {heel_rad:g} "
+                                    f"rad, trim {trim_rad:g} rad) "
                                     "lies above the whole hull: it is submerged, there is no waterplane")
     return _from_cut(cut, draft_m, heel_rad, trim_rad, kg_m)
 
@@ -252,7 +253,8 @@ def _from_cut(cut: ClipResult, draft_m, heel_rad, trim_rad, kg_m) -> Hydrostatic
     vi = volume_integrals(cut.mesh)
     vol = vi["v"]
     if vol <= 0:
-        raise InputError("draft_m", f"the waterline at draft {draft_m:g} m (heel {heel_rad:g} rad, trim {trim_rad:g} rad) does not immerse the hull")
+        raise InputError("draft_m", f"the waterline at draft {draft_m:g} m (heel {heel_rad:g} rad, trim {trim_rad:g} "
+                                    "rad) does not immerse the hull")
     seg = cut.segment_points[:, :, :2]
     wp = waterplane_integrals(seg) if len(seg) else dict(a=0.0, sx=0.0, sy=0.0, ixx=0.0, iyy=0.0, ixy=0.0)
     b_w = np.array([vi["mx"], vi["my"], vi["mz"]]) / vol
@@ -295,7 +297,8 @@ def draft_for_displacement(mesh: Mesh, displacement_m3: float, heel_rad: float =
     target = float(displacement_m3)
     total = mesh.volume
     if not 0 < target < total:
-        raise InputError("displacement_m3", f"must be between 0 and the hull's enclosed volume {total:.6g} m^3, got {target:g}")
+        raise InputError("displacement_m3", "must be between 0 and the hull's enclosed volume "
+                                            f"{total:.6g} m^3, got {target:g}")
     z = mesh.vertices[:, 2]
     lo, hi = float(z.min()), float(z.max())
     span = hi - lo
@@ -303,7 +306,8 @@ def draft_for_displacement(mesh: Mesh, displacement_m3: float, heel_rad: float =
     ext = np.abs(mesh.vertices[:, :2]).max(axis=0)
     pad = ext[0] * abs(math.tan(trim_rad)) + ext[1] * abs(math.tan(heel_rad)) if abs(heel_rad) < 1.5 and abs(trim_rad) < 1.5 else None
     if pad is None:
-        raise InputError("heel_rad", "draft_for_displacement needs |heel| and |trim| below 1.5 rad; use stability.equilibrium")
+        raise InputError("heel_rad", "draft_for_displacement needs |heel| and |trim| below 1.5 rad; "
+                                     "use stability.equilibrium")
     lo -= pad + 1e-9 * span
     hi += pad + 1e-9 * span
     tol = tol_m3 if tol_m3 is not None else 1e-10 * total

@@ -121,7 +121,8 @@ def panel_wetted_hull(hull_mesh: Mesh, draft_m: float, panel_size_m: float | Non
     out = _finish(out, symmetric_half, f"{hull_mesh.name} wetted T={draft_m:g} m")
     awash = _deck_awash_x(hull_mesh.vertices, wm.vertices)
     if awash is not None:
-        out.meta["warnings"].append(f"the deck is awash: the hull's highest points are under water from x = {awash[0]:.4g} "
+        out.meta["warnings"].append("the deck is awash: the hull's highest points are under "
+                                    f"water from x = {awash[0]:.4g} "
                                     f"to {awash[1]:.4g} m (water frame); the panels include the deck there (a hull "
                                     "cut at its waterline has no freeboard to trim or sink into)")
     closure = wetted_closure(out)
@@ -345,7 +346,8 @@ def _structured(body: Mesh, size: float | None, count: int | None, what: str,
     else:
         est = int(2 * area_half / size**2)
     if est > MAX_PANELS:
-        raise LimitError("panel_size_m", f"about {est} panels for panel size {size:.4g} m, more than the limit {MAX_PANELS}")
+        raise LimitError("panel_size_m", f"about {est} panels for panel size {size:.4g} m, more "
+                                         f"than the limit {MAX_PANELS}")
     # stations, refined towards the ends (spacing halves there)
     s = np.linspace(0.0, 1.0, nx + 1)
     xs = xmin + length * (s - 0.5 * np.sin(2 * np.pi * s) / (2 * np.pi))
@@ -383,7 +385,8 @@ def _structured(body: Mesh, size: float | None, count: int | None, what: str,
     if count is None:
         ns = max(2, int(math.ceil(max(girths) / size)))
         if 2 * nx * ns > MAX_PANELS:
-            raise LimitError("panel_size_m", f"{2 * nx * ns} panels for panel size {size:.4g} m, more than the limit {MAX_PANELS}")
+            raise LimitError("panel_size_m", f"{2 * nx * ns} panels for panel size {size:.4g} m, more "
+                                             f"than the limit {MAX_PANELS}")
     pts = _resample_all(curves, ns, xs)  # (nx+1, ns+1, 3)
     pts[:, :, 0] = (xs[:, None] - cz * pts[:, :, 2]) / cx  # points on their station planes
     idx = np.arange(pts.shape[0] * pts.shape[1]).reshape(pts.shape[:2])

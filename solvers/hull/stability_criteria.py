@@ -198,7 +198,8 @@ def is_code_2008_fishing(gz_curve, gm_m: float | None = None, downflooding_rad: 
     phi40 = min(40.0 * DEG, phi_f)
     need = max(phi40, 30.0 * DEG)
     if heel[-1] < need - 1e-9:
-        raise InputError("gz_curve.heel_rad", f"must reach at least {math.degrees(need):.1f} deg, reaches {math.degrees(heel[-1]):.1f} deg")
+        raise InputError("gz_curve.heel_rad", f"must reach at least {math.degrees(need):.1f} deg, reaches "
+                                              f"{math.degrees(heel[-1]):.1f} deg")
 
     f = PchipInterpolator(heel, gz)
     a30 = float(f.integrate(0.0, 30.0 * DEG))

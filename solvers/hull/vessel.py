@@ -125,7 +125,8 @@ def _read_definition(source) -> tuple[dict, Path | None]:
     if not looks_like_file:
         cat = CATALOGUE_DIR / f"{s}.json"
         if not cat.is_file():
-            raise InputError("vessel", f"unknown vessel {s!r}: neither a file nor a catalogue name ({', '.join(catalogue_names())})")
+            raise InputError("vessel", f"unknown vessel {s!r}: neither a file nor a catalogue name "
+                                       f"({', '.join(catalogue_names())})")
         p = cat
     d = read_json_object(p, "vessel", MAX_DEFINITION_BYTES, "vessel")
     return d, p.resolve().parent
@@ -321,7 +322,8 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
             gm = gm_given
             kg = km - gm
             if kg <= 0:
-                raise InputError("gm_m", f"gm_m {gm:g} m puts G {kg:.4g} m from the keel (KM at draft {draft:g} m is {km:.4g} m): "
+                raise InputError("gm_m", f"gm_m {gm:g} m puts G {kg:.4g} m from the keel (KM at draft "
+                                         f"{draft:g} m is {km:.4g} m): "
                                          "below the keel; is gm_m at the hull's scale?")
     return Vessel(name=name, lpp_m=lpp, beam_m=float(beam), draft_m=draft, depth_m=float(depth), kg_m=kg, gm_m=gm,
                   hull=hull, definition=dict(d), mesh_report=report,

@@ -689,7 +689,8 @@ class DoubleBodySolver:
         if canal is None:
             canal = RectangularCanal(math.inf, math.inf)
         if not isinstance(canal, RectangularCanal):
-            raise InputError("canal", "the image solver needs a rectangular canal (use PanelledCanalSolver for sections)")
+            raise InputError("canal", "the image solver needs a rectangular canal (use "
+                                      "PanelledCanalSolver for sections)")
         self.canal = canal
         self.far_ratio = float(far_ratio)
         self.timings_s: dict[str, float] = {}

@@ -335,7 +335,8 @@ class LiftingSolver:
                  wake: bool = True, hull_name: str | None = None):
         drift = require_finite("drift_deg", drift_deg)
         if abs(drift) > MAX_DRIFT_DEG:
-            raise InputError("drift_deg", f"must be within +-{MAX_DRIFT_DEG:g} deg (the lifting potential model's range), "
+            raise InputError("drift_deg", f"must be within +-{MAX_DRIFT_DEG:g} deg (the lifting "
+                                          "potential model's range), "
                                           f"got {drift:g}")
         self.drift_rad = math.radians(drift)
         wet = check_wetted_mesh(mesh)

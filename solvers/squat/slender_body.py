@@ -250,7 +250,8 @@ def _check_flow(depth_m, width_m, offset_m, speed_m_s, curves, g):
     if math.isfinite(W):
         half_b = 0.5 * float(np.max(curves.beam_m))
         if abs(y0) + half_b >= 0.5 * W:
-            raise InputError("offset_m", f"|offset| + B/2 = {abs(y0) + half_b:g} m must be less than W/2 = {0.5 * W:g} m")
+            raise InputError("offset_m", f"|offset| + B/2 = {abs(y0) + half_b:g} m must be "
+                                         f"less than W/2 = {0.5 * W:g} m")
     return h, W, y0, U, fr
 
 

@@ -90,7 +90,8 @@ def prepare(vessel, canal, offsets_m, speed_m_s, gm_m, required_ukc_m, mesh, met
             if abs(y) + 0.5 * B >= 0.5 * canal.width_m:
                 raise InputError(
                     f"offsets_m[{i}]",
-                    f"offset {y:g} m puts the hull side (B/2 = {0.5 * B:g} m) into the wall at {0.5 * canal.width_m:g} m",
+                    f"offset {y:g} m puts the hull side (B/2 = {0.5 * B:g} m) into the wall at "
+                    f"{0.5 * canal.width_m:g} m",
                 )
         depth_fr = canal.depth_m
     else:

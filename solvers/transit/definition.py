@@ -358,7 +358,8 @@ def load_transit(source) -> Transit:
         x = math.inf if isinstance(r, str) and r.strip().lower() == "inf" else \
             require_positive_finite(f"hydrodynamics.depth_ratios[{i}]", r, allow_inf=True)
         if x <= 1.0:
-            raise InputError(f"hydrodynamics.depth_ratios[{i}]", f"must exceed 1 (water deeper than the draught), got {x:g}")
+            raise InputError(f"hydrodynamics.depth_ratios[{i}]", "must exceed 1 (water deeper "
+                                                                 f"than the draught), got {x:g}")
         rs.append(x)
     if any(b <= a for a, b in zip(rs, rs[1:], strict=False)):
         raise InputError("hydrodynamics.depth_ratios", "must be strictly increasing")
@@ -463,6 +464,7 @@ def load_transit(source) -> Transit:
         if leg.charted_depth_m + hi <= tmax:
             fld = f"route[{i}].canal." + ("depth_m" if "depth_m" in leg.canal else "points_y_z_m")
             raise InputError(fld, f"the bed under the hull is {leg.charted_depth_m:g} m below chart datum: even at the "
-                                  f"highest tide of the window ({hi:.3f} m) the water ({leg.charted_depth_m + hi:.3f} m) "
+                                  f"highest tide of the window ({hi:.3f} m) the water "
+                                  f"({leg.charted_depth_m + hi:.3f} m) "
                                   f"is not deeper than the draught {tmax:g} m")
     return tr

@@ -166,7 +166,8 @@ class TransitPlan:
                 self._report(f"squat: leg {i + 1}/{len(tr.legs)} level {z:+.2f} m")
             ls = LegSquat(levels, results)
             if not ls.solved:
-                raise InputError(f"route[{i}].speed_m_s", f"the squat solver refuses leg {leg.name!r} at every tide level "
+                raise InputError(f"route[{i}].speed_m_s", "the squat solver refuses leg "
+                                                          f"{leg.name!r} at every tide level "
                                                           f"of the window: {ls.refusal}")
             out.append(ls)
             if leg.waves is None:  # nothing more to solve for this leg

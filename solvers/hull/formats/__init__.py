@@ -44,7 +44,8 @@ def read_mesh(path, units: str = "m", scale: float = 1.0, *, expected_length_m: 
     p = Path(path)
     suffix = base_suffix(p)
     if suffix not in PARSERS:
-        raise InputError(field, f"{p.name}: unknown mesh format {suffix or '(no extension)'!r}; known: {', '.join(PARSERS)} (optionally .gz)")
+        raise InputError(field, f"{p.name}: unknown mesh format {suffix or '(no extension)'!r}; known: "
+                                f"{', '.join(PARSERS)} (optionally .gz)")
     data = read_bounded(p, field)
     mesh = PARSERS[suffix](data, name=p.name, field=field)
     report = MeshReport(source=str(p), n_facets_read=mesh.n_panels, units=units, scale=float(scale))

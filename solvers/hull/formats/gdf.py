@@ -49,7 +49,8 @@ def parse_gdf(data: bytes, name: str = "gdf", field: str = "hull.mesh") -> Mesh:
         raise InputError(field, f"{name}: GDF ISX and ISY must be 0 or 1, got {isx} {isy}")
     tokens = " ".join(lines[4:]).split()
     if len(tokens) < 12 * npan:
-        raise InputError(field, f"{name}: GDF truncated: NPAN = {npan} needs {12 * npan} coordinates, found {len(tokens)}")
+        raise InputError(field, f"{name}: GDF truncated: NPAN = {npan} needs {12 * npan} "
+                                f"coordinates, found {len(tokens)}")
     try:
         xyz = np.array(tokens[: 12 * npan], dtype=float).reshape(npan, 4, 3)
     except ValueError:

@@ -38,7 +38,8 @@ def parse_stl(data: bytes, name: str = "stl", field: str = "hull.mesh", max_face
         raise InputError(field, f"{name}: binary STL announces {count} facets, more than the limit {limit}")
     expected = 84 + 50 * count
     if len(data) < expected:
-        raise InputError(field, f"{name}: truncated binary STL: {count} facets announced need {expected} bytes, file has {len(data)}")
+        raise InputError(field, f"{name}: truncated binary STL: {count} facets announced need {expected} "
+                                f"bytes, file has {len(data)}")
     return _parse_binary(data[:expected], count, name, field, limit)
 
 

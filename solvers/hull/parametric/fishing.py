@@ -95,7 +95,8 @@ def validate(params: dict) -> FishingHullParams:
     T = number_at(params, "draft_m", FIELD, None, 0.1 * B, 0.8 * B)
     D = number_at(params, "depth_m", FIELD, None, T, 3.0 * T, lo_open=True)
     if D - T < 0.02 * T:
-        raise InputError(f"{FIELD}.depth_m", f"freeboard depth_m - draft_m must be at least 2% of the draught, got {D - T:g} m")
+        raise InputError(f"{FIELD}.depth_m", "freeboard depth_m - draft_m must be at least 2% of "
+                                             f"the draught, got {D - T:g} m")
     cb = number_at(params, "block_coefficient", FIELD, None, 0.30, 0.80)
     cwp = number_at(params, "waterplane_coefficient", FIELD, 0.80, 0.60, 0.95)
     cm = number_at(params, "midship_coefficient", FIELD, 0.86, 0.55, 0.97)
@@ -125,10 +126,12 @@ def validate(params: dict) -> FishingHullParams:
     # None = resolved in build() from the deck edge
     bxf = number_at(params, "bulwark_x_fore_m", FIELD, None if fcl > 0 else x_stem, -0.5 * L, x_stem, allow_none=True)
     if bh > 0 and bxf is not None and bxf - bxa < 0.05 * L:
-        raise InputError(f"{FIELD}.bulwark_x_fore_m", "bulwark must extend at least 5% of lpp_m forward of bulwark_x_aft_m")
+        raise InputError(f"{FIELD}.bulwark_x_fore_m", "bulwark must extend at least 5% of lpp_m "
+                                                      "forward of bulwark_x_aft_m")
     rule = params.get("freeing_port_rule", "fishing")
     if rule not in ("fishing", "load_line"):
-        raise InputError(f"{FIELD}.freeing_port_rule", f"must be 'fishing' (Torremolinos reg. II/12) or 'load_line' (ICLL reg. 24), got {rule!r}")
+        raise InputError(f"{FIELD}.freeing_port_rule", "must be 'fishing' (Torremolinos reg. II/12) or 'load_line' "
+                                                       f"(ICLL reg. 24), got {rule!r}")
     ports = params.get("freeing_ports", {})
     if ports is None:
         ports = {}
@@ -147,11 +150,13 @@ def validate(params: dict) -> FishingHullParams:
     if cwp <= 0.5 * bt + 0.5 * (1 - 0.5 * bt):
         raise InputError(f"{FIELD}.waterplane_coefficient", f"too small for transom_width_m: needs a waterline exponent >= 1 (C_wp > {0.5 * bt + 0.5 * (1 - 0.5 * bt):.3f})")
     if cb >= cm * cwp:
-        raise InputError(f"{FIELD}.block_coefficient", f"must be below midship_coefficient * waterplane_coefficient = {cm * cwp:.3f}")
+        raise InputError(f"{FIELD}.block_coefficient", "must be below midship_coefficient * "
+                                                       f"waterplane_coefficient = {cm * cwp:.3f}")
     p = _waterline_exponent(cwp, bt)
     b75 = 0.5 * B * (1 - 0.75 ** p)
     if b75 + flare >= 0.5 * B * (1 - 0.75 ** 40):
-        raise InputError(f"{FIELD}.bow_flare_m", f"too large: deck half-breadth at 0.375 L forward would exceed the half beam ({0.5 * B - b75:.3f} m available)")
+        raise InputError(f"{FIELD}.bow_flare_m", "too large: deck half-breadth at 0.375 L forward would exceed the "
+                                                 f"half beam ({0.5 * B - b75:.3f} m available)")
 
     return FishingHullParams(
         lpp_m=L, beam_m=B, draft_m=T, depth_m=D, block_coefficient=cb, waterplane_coefficient=cwp,
@@ -318,7 +323,8 @@ class FishingForm:
             return solve_same()
         lcbs = np.array([q[2] for q in pts])
         if not (lcbs.min() <= p.lcb_m <= lcbs.max()):
-            raise InputError(f"{FIELD}.lcb_m", f"not attainable with this block coefficient and form: range [{lcbs.min():.3f}, {lcbs.max():.3f}] m from midship")
+            raise InputError(f"{FIELD}.lcb_m", "not attainable with this block coefficient and form: range "
+                                               f"[{lcbs.min():.3f}, {lcbs.max():.3f}] m from midship")
         i = int(np.argmin(np.abs(lcbs - p.lcb_m)))
         j = i + 1 if i + 1 < len(pts) and (lcbs[i] - p.lcb_m) * (lcbs[i + 1] - p.lcb_m) <= 0 else max(i - 1, 0)
         a, b = sorted((pts[i][0], pts[j][0]))
@@ -620,7 +626,8 @@ def build(params: dict) -> HullGeometry:
         if p.bulwark_x_fore_m is None:
             p = replace(p, bulwark_x_fore_m=x_break_deck)
         if p.bulwark_height_m > 0 and p.bulwark_x_fore_m - p.bulwark_x_aft_m < 0.05 * p.lpp_m:
-            raise InputError(f"{FIELD}.bulwark_x_fore_m", "bulwark must extend at least 5% of lpp_m forward of bulwark_x_aft_m")
+            raise InputError(f"{FIELD}.bulwark_x_fore_m", "bulwark must extend at least 5% of lpp_m "
+                                                          "forward of bulwark_x_aft_m")
         form.p = p
     mesh, deck_edge, deck_panels = _hull_mesh(form, p.name)
     meta = {"family": "fishing", "params": asdict(p), "form": form.hydrostatics_summary(),
