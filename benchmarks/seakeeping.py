@@ -249,7 +249,8 @@ def main() -> int:
     arrays, states = sample_states(model, sea, float(res.t_s[-1]), args.dt_s)
     split = term_split(arrays, states)
     load = os.getloadavg()
-    print(f"{args.vessel}, {model.hull.corners_body.shape[0]} hull panels, {len(model.wells)} well(s), {sea.n_components} wave components "
+    print(f"{args.vessel}, {model.hull.corners_body.shape[0]} hull panels, {len(model.wells)} well(s), "
+          f"{sea.n_components} wave components "
           f"(random in band, no repetition), RK4 dt {args.dt_s} s, {res.t_s[-1]:.0f} s simulated "
           f"({'capsized' if res.capsized else 'no capsize'}); load average {load[0]:.1f} {load[1]:.1f} {load[2]:.1f}")
     print(f"model build (incl. cached/solved Capytaine database): {build_s:.1f} s")

@@ -72,7 +72,8 @@ def main(argv=None) -> int:
     print("  lifting parts: " + ", ".join(f"{k} {v:.2f}" for k, v in lt.items()))
     for key, unit in (("side_force_kN", "kN"), ("yaw_moment_MNm", "MN m"), ("sinkage_mm", "mm")):
         d, w = out[key]["double_body"], out[key]["lifting"]
-        print(f"  {key}: double body {', '.join(f'{x:.4g}' for x in d)}; lifting {', '.join(f'{x:.4g}' for x in w)} {unit}")
+        print(f"  {key}: double body {', '.join(f'{x:.4g}' for x in d)}; lifting "
+              f"{', '.join(f'{x:.4g}' for x in w)} {unit}")
     return 0
 
 

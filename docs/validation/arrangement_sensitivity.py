@@ -126,7 +126,8 @@ def main() -> None:
         "campaign's 10 of 1000 s), the campaign's seeds, the same for every variant; each variant adds one thing to "
         "the one above. phi_max the largest roll over the records, zeta_eq the equivalent viscous roll damping "
         "ratio at the records' roll-rate rms (mean), water max the largest deck-water volume, capacity what the "
-        "well(s) hold at rest, cap/sf the records that capsized (roll past 90 deg) / failed stability (roll past 40 deg or the "
+        "well(s) hold at rest, cap/sf the records that capsized (roll past 90 deg) / failed stability "
+        "(roll past 40 deg or the "
         "vanishing angle of the vessel's GZ curve, whichever is smaller).")
     say()
     say("| cell | variant | capacity [m^3] | zeta_eq | phi_max [deg] | water max [m^3] | cap | sf |")

@@ -357,7 +357,8 @@ def limits_section(run: dict) -> None:
     out(f"Cells failing each criterion (of {len(run['cells'])}): "
         + ", ".join(f"{k} {n}" for k, n in verdicts.items()) + ". "
         f"Where `vm` limits, read the V_m column of section 2: {len(big)} least-squares V_m exceed what the well "
-        f"can hold (about {cap_m3:.0f} m^3 on even keel, the cells' `deck_capacity_m3`; here up to {big[-1] if big else 0} "
+        f"can hold (about {cap_m3:.0f} m^3 on even keel, the cells' `deck_capacity_m3`; here up "
+        f"to {big[-1] if big else 0} "
         "m^3), the tail of a fit with shape xi < 1 to few maxima, not a volume the model carries; the ML V_m "
         "beside it is steadier. `zr` fails in most cells because our Z_re is not the paper's quantity (same "
         "section, item 3).")
@@ -784,7 +785,8 @@ def main(argv=None):
     ap.add_argument("--interleave", action="store_true",
                     help="with --run: realisations in interleaved_order first (own pool), then the CLI pools them")
     ap.add_argument("--work-dir", type=Path, default=None,
-                    help="run folder (default /tmp/fairway-CAMPAIGN-COMMIT: the campaign file's stem, the engine's commit)")
+                    help="run folder (default /tmp/fairway-CAMPAIGN-COMMIT: the campaign file's "
+                         "stem, the engine's commit)")
     ap.add_argument("--campaign", type=Path, default=CAMPAIGN_FILE, help="campaign file (development: a subset)")
     ap.add_argument("--data-dir", type=Path, help=f"saved runs (default {DATA.relative_to(ROOT)})")
     ap.add_argument("--md", type=Path, default=HERE / "campaign.md", help="report to write")

@@ -153,7 +153,8 @@ def empirical_table(res: dict[float, dict], speed_m_s: float) -> str:
     k = speed_m_s**2 * float(shallow_factor(speed_m_s))
     fair = {"midship": float(fw["sinkage_m"]) * k, "bow": float(fw["sinkage_fore_m"]) * k,
             "stern": float(fw["sinkage_aft_m"]) * k}
-    lines = ["| formula | water | acts at | squat [mm] | Fairway y=0 at same place [mm] | ratio | inside ranges | broken ranges |",
+    lines = ["| formula | water | acts at | squat [mm] | Fairway y=0 at same place [mm] | ratio | "
+             "inside ranges | broken ranges |",
              "|---|---|---|---|---|---|---|---|"]
     for water, extra in (("canal 600 m (C)", {"channel_width_m": CANAL["width_m"]}), ("open, h = 19.65 m (U)", {})):
         case = SquatCase(speed_m_s=speed_m_s, depth_m=CANAL["depth_m"], **SHIP, **extra)
@@ -378,7 +379,8 @@ def main(argv=None) -> int:
                          "fig11_sinkage_midship_shallow.png", tuck_line=True),
         12: fig_vs_speed(res, "sinkage_max_m", False, "Fig. 12: deepest frame-box corner vs velocity, linear",
                          "fig12_sinkage_framebox_linear.png"),
-        13: fig_vs_speed(res, "sinkage_max_m", True, "Fig. 13: deepest frame-box corner vs velocity, shallow-water factor",
+        13: fig_vs_speed(res, "sinkage_max_m", True, "Fig. 13: deepest frame-box corner vs "
+                                                     "velocity, shallow-water factor",
                          "fig13_sinkage_framebox_shallow.png"),
         14: fig_vs_offset(res, "sinkage_m", 1.0, "sinkage amidships [m] (down)",
                           f"Fig. 14: sinkage amidships vs offset at {SPEED_FOR_OFFSET_FIGS_M_S:g} m/s",
@@ -484,7 +486,8 @@ here; the redrawn figures above carry them.
 """ + "\n".join(
         f"| {y:g} | {float(r['F2_N']) / 1e3:.2f} | {float(r['F3_N']) / 1e6:.4f} | {float(r['F4_Nm']) / 1e6:.4f} | "
         f"{float(r['F5_Nm']) / 1e6:.3f} | {float(r['F6_Nm']) / 1e6:.3f} | {float(r['sinkage_m']) * 1e3:.3f} | "
-        f"{float(r['trim_rad']) * 1e6:.3f} | {float(r['heel_rad']) * 1e6:.3f} | {float(r['sinkage_max_m']) * 1e3:.3f} | "
+        f"{float(r['trim_rad']) * 1e6:.3f} | {float(r['heel_rad']) * 1e6:.3f} | "
+        f"{float(r['sinkage_max_m']) * 1e3:.3f} | "
         f"{float(r['keel_clearance_m']):.4f} |"
         for y, r in sorted(res.items())
     ) + "\n"

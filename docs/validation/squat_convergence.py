@@ -62,7 +62,8 @@ def main() -> None:
     for key, vals in T2.items():
         sc, unit = SCALE[key]
         print(f"\n## {key} [{unit}]\n")
-        print("| offset [m] | coarse | medium | fine | Richardson | p | Table 2 | fine / Table 2 |\n|---|---|---|---|---|---|---|---|")
+        print("| offset [m] | coarse | medium | fine | Richardson | p | Table 2 | fine / Table 2 "
+              "|\n|---|---|---|---|---|---|---|---|")
         for i, y in enumerate(offsets):
             c, m, f = (runs[k]["results"][i][key] for k in ("coarse", "medium", "fine"))
             d1, d2 = m - c, f - m

@@ -119,7 +119,8 @@ def tuck(out: list[str]) -> float:
     out.append("Wigley hull L = 100 m, B/L = 0.1, T/L = 0.0625, in a rectangular canal W = 10 L wide; at rest "
                "attitude (linear theory has no feedback), then with the feedback. Tuck: "
                "`solvers.squat.slender_body` with the same canal.\n")
-    out.append("| h/T | F_nh | Tuck s [m] | free surface s [m] | ratio | double body x 1/sqrt(1-F^2) [m] | with feedback [m] |")
+    out.append("| h/T | F_nh | Tuck s [m] | free surface s [m] | ratio | double body x 1/sqrt(1-F^2) "
+               "[m] | with feedback [m] |")
     out.append("|---|---|---|---|---|---|---|")
     for hT in (1.5, 2.0):
         h = hT * T
@@ -132,7 +133,8 @@ def tuck(out: list[str]) -> float:
             st = slender_body_squat(curves, h, 10 * L, 0.0, U).sinkage_m
             fb = fs.solve(0.0, U).sinkage_m
             worst = max(worst, abs(s / st - 1))
-            out.append(f"| {hT:g} | {F:.1f} | {st:.4f} | {s:.4f} | {s / st:.3f} | {s_of(fdb, ship) / math.sqrt(1 - F * F):.4f} | {fb:.4f} |")
+            out.append(f"| {hT:g} | {F:.1f} | {st:.4f} | {s:.4f} | {s / st:.3f} | "
+                       f"{s_of(fdb, ship) / math.sqrt(1 - F * F):.4f} | {fb:.4f} |")
     out.append(f"\nLargest difference from Tuck at rest attitude: {100 * worst:.1f} % (target 5 %).\n")
     return worst
 
@@ -167,7 +169,8 @@ def critical(out: list[str]) -> None:
                "limit is then Schijf's with the drop acting on W - B only. *Free*: sinkage and trim fed back, "
                "against Schijf's limit (the ship sinking with the water level). The model's critical speed: the "
                "largest speed with a subcritical steady solution (bisection to 0.2 %).\n")
-    out.append("| W/B | blockage m | Schijf U_L [m/s] | model, free [m/s] | ratio | 1-D held [m/s] | model, held [m/s] | ratio |")
+    out.append("| W/B | blockage m | Schijf U_L [m/s] | model, free [m/s] | ratio | 1-D held [m/s] | "
+               "model, held [m/s] | ratio |")
     out.append("|---|---|---|---|---|---|---|---|")
     for wb in (2.0, 3.0, 6.0):
         W = wb * B
@@ -246,7 +249,8 @@ def tank(out: list[str]) -> None:
     out.append("Centre line of a rectangular tank 7 m wide, medium panels, default grid. Double body: U^2 scaling "
                "with Tuck's 1/sqrt(1 - F_nh^2); free surface: solved at the speed, fed back. Midship sinkage in mm. "
                "No measured value is used here.\n")
-    out.append("| model | h/T | F_nh | U [m/s] | double body s [mm] | free surface s [mm] | ratio | feedback | critical [m/s] |")
+    out.append("| model | h/T | F_nh | U [m/s] | double body s [mm] | free surface s [mm] | ratio | "
+               "feedback | critical [m/s] |")
     out.append("|---|---|---|---|---|---|---|---|---|")
     for label, spec in MODELS:
         try:
@@ -265,7 +269,8 @@ def tank(out: list[str]) -> None:
                     s_fs, it = fs["sinkage_m"], fs["feedback_iterations"]
                     crit = fs["critical_speed_m_s"]
                 except ValueError as exc:
-                    out.append(f"| {label} | {hT:g} | {F:.2f} | {U:.3f} | {1e3 * db['sinkage_m'] * db['shallow_water_factor']:.2f} | refused: {exc} | | | |")
+                    out.append(f"| {label} | {hT:g} | {F:.2f} | {U:.3f} | "
+                               f"{1e3 * db['sinkage_m'] * db['shallow_water_factor']:.2f} | refused: {exc} | | | |")
                     continue
                 s_db = db["sinkage_m"] * db["shallow_water_factor"]
                 out.append(f"| {label} | {hT:g} | {F:.2f} | {U:.3f} | {1e3 * s_db:.2f} | {1e3 * s_fs:.2f} | "

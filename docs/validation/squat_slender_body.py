@@ -208,7 +208,8 @@ def main(argv=None) -> int:
     # diagnosis
     o.append("## Why the two theories differ: the walls' increment against the width\n")
     o.append("Walls' increment Delta s = s(canal, y = 0) - s(open water) by each method, and their ratio:\n")
-    o.append("| W [m] | slender Delta s [mm] | panel Delta s [mm] | panel/slender | slender canal/open | panel canal/open |")
+    o.append("| W [m] | slender Delta s [mm] | panel Delta s [mm] | panel/slender | slender "
+             "canal/open | panel canal/open |")
     o.append("|---|---|---|---|---|---|")
     ratios = {}
     for w in WIDTHS_M:
@@ -267,7 +268,8 @@ def main(argv=None) -> int:
         f"* Table 2 is {100 * (t2_s[0.0] / s_sb[0.0] - 1):+.1f} % from the slender body's canal value. That "
         "closeness does not support Table 2's level: Table 2 is a 3-D panel computation, and the "
         f"leading-order theory is {100 * (1 - so_sb / so_pn):.0f} % below the panel method ("
-        f"{100 * (1 - so_sb / tuck_mm):.0f} % below Tuck & Taylor's 1.46) already in open water, and its canal effect is smaller for the reasons above.\n"
+        f"{100 * (1 - so_sb / tuck_mm):.0f} % below Tuck & Taylor's 1.46) already in open water, and its canal effect "
+        "is smaller for the reasons above.\n"
         "* Growth with offset: Table 2's s(y)/s(0) "
         f"({', '.join(f'{t2_s[y] / t2_s[0.0]:.3f}' for y in ys[1:])}) is close to the panel method's "
         f"({', '.join(f'{s_pn[y] / s_pn[0.0]:.3f}' for y in ys[1:])}) and above the slender body's "

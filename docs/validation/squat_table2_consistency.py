@@ -239,7 +239,8 @@ def study_truncated(mesh_name: str, k_ladder, m_ladder, r_ladder, out: list[str]
         out.append("Convergence in K (last three K, ratio 2): observed order p and the extrapolated "
                    "centre-line sinkage [mm]; converged reference in the last column.\n")
         out.append("| walls | s(K=" + str(k_ladder[-3]) + ") | s(K=" + str(k_ladder[-2]) + ") | s(K=" + str(k_ladder[-1])
-                   + ") | p | extrapolated (p observed) | extrapolated (p = 1) | reference |\n|---|---|---|---|---|---|---|---|")
+                   + ") | p | extrapolated (p observed) | extrapolated (p = 1) | reference "
+                     "|\n|---|---|---|---|---|---|---|---|")
         for M in m_ladder:
             a, b, c = (rect[0.0][(K, M)].sinkage_m for K in k_ladder[-3:])
             p = observed_order(a, b, c, 2.0)
@@ -264,7 +265,8 @@ def study_truncated(mesh_name: str, k_ladder, m_ladder, r_ladder, out: list[str]
         out.append("(The copy centres form a lattice of spacing 2h = 39.3 m in depth and W = 600 m across; "
                    "for R < 600 m - 2y there are no wall images.)\n")
         out.append("| R [m] | " + " | ".join(f"s({y:g}) [mm]" for y in OFFSETS_M) + " | "
-                   + " | ".join(f"F3({y:g}) [MN]" for y in OFFSETS_M) + " | s75/s0 | s150/s0 | s225/s0 | trim(0) [urad] |\n|---|"
+                   + " | ".join(f"F3({y:g}) [MN]" for y in OFFSETS_M) + " | s75/s0 | s150/s0 | s225/s0 "
+                                                                        "| trim(0) [urad] |\n|---|"
                    + "---|" * 12)
         for R in r_ladder:
             rs = [rad[y][R] for y in OFFSETS_M]
@@ -273,9 +275,11 @@ def study_truncated(mesh_name: str, k_ladder, m_ladder, r_ladder, out: list[str]
                        + " | ".join(f"{r.sinkage_m / rs[0].sinkage_m:.3f}" for r in rs[1:])
                        + f" | {rs[0].trim_rad * 1e6:.2f} |")
         _ref_rows(out, s_conv, f3_conv, 12, trim=[conv[0]["trim_rad"]])
-        out.append("Richardson in 1/R from the last two radii (p = 1) and with the order observed from the last three:\n")
+        out.append("Richardson in 1/R from the last two radii (p = 1) and with the order "
+                   "observed from the last three:\n")
         out.append("| offset [m] | s(R=" + f"{r_ladder[-2]:g}" + ") | s(R=" + f"{r_ladder[-1]:g}"
-                   + ") | extrapolated p = 1 | p observed | extrapolated (p observed) | converged | extrapolated / converged - 1 |"
+                   + ") | extrapolated p = 1 | p observed | extrapolated (p observed) | converged | "
+                     "extrapolated / converged - 1 |"
                    "\n|---|---|---|---|---|---|---|---|")
         for i, y in enumerate(OFFSETS_M):
             a, b, c = (rad[y][R].sinkage_m for R in r_ladder[-3:])
@@ -360,15 +364,18 @@ def study_real_lines(out: list[str]) -> list:
     out.append("Closure: |sum n_x A| over the medium wetted panels (the x-projected area that does not cancel; "
                "zero for a closed double body, whose net source must vanish for the image Green function), beside "
                "the same for the exact clip of the hull at the waterline.\n")
-    out.append("| hull | scale factors x, y, z | V [m^3] | C_b | C_wp | LCB [% Lpp] | LCF [% Lpp] | I_f [1e8 m^4] | panels "
+    out.append("| hull | scale factors x, y, z | V [m^3] | C_b | C_wp | LCB [% Lpp] | LCF [% Lpp] "
+               "| I_f [1e8 m^4] | panels "
                "| closure panels / clip [m^2] |\n|---|---|---|---|---|---|---|---|---|---|")
     for label, v0, _hs0, hs, st in rows:
         f = (L / v0.lpp_m, B / v0.beam_m, T / v0.draft_m)
         out.append(f"| {label} | {f[0]:.4g}, {f[1]:.4g}, {f[2]:.4g} | {hs.displacement_m3:.0f} | "
                    f"{hs.displacement_m3 / (L * B * T):.4f} | {hs.waterplane_area_m2 / (L * B):.4f} | "
-                   f"{hs.lcb_m / L * 100:+.2f} | {hs.lcf_m / L * 100:+.2f} | {hs.if_m4 * 1e-8:.3f} | {st['n_panels']} | "
+                   f"{hs.lcb_m / L * 100:+.2f} | {hs.lcf_m / L * 100:+.2f} | "
+                   f"{hs.if_m4 * 1e-8:.3f} | {st['n_panels']} | "
                    f"{closure[label][0]:.2f} / {closure[label][1]:.2g} |")
-    out.append(f"| paper (Table 1) | - | {PAPER['displacement_m3']:.0f} | 0.6870 | 0.8126 | -1.55 | -4.51 | 1.38 | - | - |\n")
+    out.append(f"| paper (Table 1) | - | {PAPER['displacement_m3']:.0f} | 0.6870 | 0.8126 | -1.55 "
+               "| -4.51 | 1.38 | - | - |\n")
     out.append("#### Squat at 1 m/s\n")
     out.append("Sinkage s at midship [mm] per offset; s x V_paper / V: the sinkage scaled to the paper's "
                "displacement 242911 m^3 (Tuck: s proportional to V / L^2 at fixed depth Froude number, and L is the "
@@ -383,11 +390,13 @@ def study_real_lines(out: list[str]) -> list:
         V = hs.displacement_m3
         scaled = s0 * PAPER["displacement_m3"] / V
         rel = (s0 / V) / (ref[1] / ref[0])
-        out.append(f"| {label} | " + " | ".join(_mm(r["sinkage_m"]) for r in rs) + f" | {rs[3]['sinkage_m'] / s0:.3f} | "
+        out.append(f"| {label} | " + " | ".join(_mm(r["sinkage_m"]) for r in rs) + f" | {rs[3]['sinkage_m'] / s0:.3f} "
+                                                                                   "| "
                    f"{rs[0]['F3_N'] * 1e-6:.3f} | {rs[0]['trim_rad'] * 1e6:.2f} | {_mm(scaled)} | {rel:.3f} | "
                    f"{s0 * 1e3 / T2_SINKAGE_MM[0]:.3f} | {scaled * 1e3 / T2_SINKAGE_MM[0]:.3f} |")
     out.append("| Table 2 | " + " | ".join(f"{s:.2f}" for s in T2_SINKAGE_MM)
-               + f" | {T2_SINKAGE_MM[3] / T2_SINKAGE_MM[0]:.3f} | {T2_F3_MN[0]:.3f} | {T2_TRIM_URAD[0]:.2f} | 13.49 | - | 1 | 1 |\n")
+               + f" | {T2_SINKAGE_MM[3] / T2_SINKAGE_MM[0]:.3f} | {T2_F3_MN[0]:.3f} | "
+                 f"{T2_TRIM_URAD[0]:.2f} | 13.49 | - | 1 | 1 |\n")
     tuck = 1.46 * PAPER["displacement_m3"] / L**2 * (1.0 / (9.81 * DEPTH_M)) / math.sqrt(1 - 1.0 / (9.81 * DEPTH_M))
     out.append(f"Tuck's open-water slender-body estimate 1.46 V/L^2 F_nh^2 / sqrt(1 - F_nh^2) for the paper's V: "
                f"{tuck * 1e3:.2f} mm (no canal walls).\n")
@@ -432,7 +441,8 @@ def compute(mesh_list):
                 "solvers/squat/green.py). Here the same panels, kernel, surface gradient and force integration are "
                 "used with the Green function replaced by a plain finite sum of 1/r over the images listed, "
                 "nothing added for the rest. The net source of each double-body copy is zero (to round-off), "
-                "so the sum has a limit; a copy at distance r acts on the hull as an x-dipole whose potential varies across "
+                "so the sum has a limit; a copy at distance r acts on the hull as an x-dipole "
+                "whose potential varies across "
                 "the hull by ~ L/r^3, and "
                 "on a two-dimensional lattice of copies (depth and walls) the part beyond R is ~ 1/R: that is the "
                 "canal's return flow (blockage), which a truncated sum misses in proportion. Along the depth "
@@ -501,7 +511,8 @@ def conclusions(res, rows) -> list[str]:
     Ks = sorted({k[0] for k in rect})
     a, b, cc = (rect[(K, None)].sinkage_m for K in Ks[-3:])
     p = observed_order(a, b, cc, 2.0)
-    out.append(f"* Without walls the depth series converges faster (observed order {p:.2f} from K = {Ks[-3]}, {Ks[-2]}, "
+    out.append(f"* Without walls the depth series converges faster (observed order {p:.2f} "
+               f"from K = {Ks[-3]}, {Ks[-2]}, "
                f"{Ks[-1]}): K = {Ks[-1]} is {(cc / c['open']['sinkage_m'] - 1) * 100:+.2f} % from the exact "
                f"infinitely-wide-canal value {_mm(c['open']['sinkage_m'])} mm. With walls the order falls to about 1 "
                "(the table above): the slowly converging part is the two-dimensional lattice of depth and wall "
@@ -530,7 +541,8 @@ def conclusions(res, rows) -> list[str]:
                    + " | ".join(f"{x / sc_[0]:.3f}" for x in sc_[1:])
                    + f" | {r_['conv'][0]['F3_N'] * 1e-6 / T2_F3_MN[0]:.3f} | {r_['conv'][0]['trim_rad'] * 1e6:.2f} |")
     out.append("| - | Table 2 | " + " | ".join(f"{x:.2f}" for x in T2_SINKAGE_MM) + " | - | "
-               + " | ".join(f"{x / T2_SINKAGE_MM[0]:.3f}" for x in T2_SINKAGE_MM[1:]) + f" | 1 | {T2_TRIM_URAD[0]:.2f} |\n")
+               + " | ".join(f"{x / T2_SINKAGE_MM[0]:.3f}" for x in T2_SINKAGE_MM[1:]) + f" | 1 | {T2_TRIM_URAD[0]:.2f} "
+                                                                                        "|\n")
     # 3. shape of the difference
     ref = med if med is not None else c
     s_r = [r["sinkage_m"] for r in ref["conv"]]
@@ -565,7 +577,8 @@ def conclusions(res, rows) -> list[str]:
                    f"Table 2 {T2_TRIM_URAD[0]:.2f}).")
     for r in bad:
         out.append(f"* {r[0]}: excluded. Its medium wetted panels leave |sum n_x A| = {r[4][0]:.1f} m^2 uncancelled "
-                   f"(the exact clip of the same hull: {r[4][1]:.1g} m^2; the other hulls below {CLOSURE_BAD_M2:g} m^2), "
+                   f"(the exact clip of the same hull: {r[4][1]:.1g} m^2; the other hulls below "
+                   f"{CLOSURE_BAD_M2:g} m^2), "
                    "so the panelled double body is not closed and carries a net source, which the image Green "
                    "function (and any Morino solver) cannot carry; its figures above (a trim of "
                    f"{r[3]['results'][0]['trim_rad'] * 1e6:.0f} urad) are an artefact of that.")
@@ -605,7 +618,8 @@ def verdict(res, rows) -> list[str]:
                    f"lie within {min(rel) - 1:+.1%} .. {max(rel) - 1:+.1%} of the parametric mega-jumbo, an order of "
                    "magnitude less than the gap: the parametric hull is not why Fairway sits above the table. "
                    f"({len(good)} hulls, not a survey"
-                   + ("; " + ", ".join(r[0] for r in rows[1:] if r[4][0] > CLOSURE_BAD_M2) + " could not be used, see above"
+                   + ("; " + ", ".join(r[0] for r in rows[1:] if r[4][0] > CLOSURE_BAD_M2) + " could not be "
+                                                                                             "used, see above"
                       if len(good) < len(rows) - 1 else "") + ".)\n")
     if all(k10):
         w = max(abs(r.sinkage_m * 1e3 / t - 1) for r, t in zip(k10, T2_SINKAGE_MM, strict=False))
@@ -620,7 +634,8 @@ def verdict(res, rows) -> list[str]:
                 + " / ".join(f"{t / T2_SINKAGE_MM[0]:.3f}" for t in T2_SINKAGE_MM[1:]) + ".")
         if med is not None and (10, 0) in med["rect"].get(0.0, {}):
             line += (f" The same truncation on the medium mesh gives {_mm(med['rect'][0.0][(10, 0)].sinkage_m)} mm "
-                     f"at the centre line ({(med['rect'][0.0][(10, 0)].sinkage_m * 1e3 / T2_SINKAGE_MM[0] - 1) * 100:+.1f} %).")
+                     "at the centre line "
+                     f"({(med['rect'][0.0][(10, 0)].sinkage_m * 1e3 / T2_SINKAGE_MM[0] - 1) * 100:+.1f} %).")
         out.append(line + "\n")
     out.append(f"* The centre-line value alone is also what the hull gets with no side walls at all: "
                f"{_mm(c['open']['sinkage_m'])} / {_mm(ref['open']['sinkage_m'])} mm (coarse / medium) in an infinitely "
@@ -629,10 +644,13 @@ def verdict(res, rows) -> list[str]:
                "global one.")
     out.append(f"* The gap between the converged solution and Table 2 is nearly the same at every offset "
                f"({min(gap):.2f} - {max(gap):.2f} mm, medium), while the increments that the near wall adds "
-               f"(s(y) - s(0): {', '.join(f'{a:.2f}' for a in inc)} mm converged, {', '.join(f'{a:.2f}' for a in inc_t)} "
+               f"(s(y) - s(0): {', '.join(f'{a:.2f}' for a in inc)} mm converged, "
+               f"{', '.join(f'{a:.2f}' for a in inc_t)} "
                f"mm in Table 2) agree to {min(b / a for a, b in zip(inc, inc_t, strict=False)) * 100:.0f} - "
-               f"{max(b / a for a, b in zip(inc, inc_t, strict=False)) * 100:.0f} %. A missing, nearly uniform return flow looks like "
-               f"that; the walls' whole blockage in the converged solution, {s_r[0] - ref['open']['sinkage_m'] * 1e3:.2f} "
+               f"{max(b / a for a, b in zip(inc, inc_t, strict=False)) * 100:.0f} %. A missing, nearly "
+               "uniform return flow looks like "
+               "that; the walls' whole blockage in the converged solution, "
+               f"{s_r[0] - ref['open']['sinkage_m'] * 1e3:.2f} "
                "mm at the centre line (canal minus infinitely wide), is the size of the gap.")
     out.append("* The paper panels the canal wall and bottom, necessarily over a finite length it does not state. "
                "Fairway's own first panelled canal (source panels, truncated 1.5 - 2 Lpp beyond the ship) lost "

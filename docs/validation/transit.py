@@ -185,7 +185,8 @@ def main(argv=None) -> int:
              "amplitudes per line; each record cut into transits of 600 s; up-crossings of the clearance c "
              "counted in the samples (at 0.125 s = Tz / 77: an excursion above c ~ 4 sigma lasts Tz / (u sqrt(2 pi)) ~ 0.9 s on average, and sampling at 0.5 s missed enough of them to count ~14 % low). The formula is not used to draw or count. Intervals: +-3.5 standard errors "
              "(mean count: the transits' own scatter; probability: binomial at the Rice value).\n")
-    L.append("| target p | c / sigma | transits | N Rice | N Monte Carlo (+-3.5 se) | p Rice | p Monte Carlo (+-3.5 se) | within |")
+    L.append("| target p | c / sigma | transits | N Rice | N Monte Carlo (+-3.5 se) | p Rice | p Monte "
+             "Carlo (+-3.5 se) | within |")
     L.append("|---|---|---|---|---|---|---|---|")
     for p, cs, n, nr, nm, se, pr, pm, sep in rice:
         ok = abs(nm - nr) <= 3.5 * se and abs(pm - pr) <= 3.5 * sep
@@ -216,14 +217,16 @@ def main(argv=None) -> int:
     L.append("Squat of the seed ship (double body, coarse mesh, T 17 m, GM 5 m) solved on tide lattices of 0.5 m and "
              "1 m (0..4 m above chart datum) and interpolated by PCHIP, against direct solves at the levels of a "
              "0.25 m lattice between them (largest error over those levels):\n")
-    L.append("| case | lattice [m] | levels solved | levels checked | sinkage error [mm] | relative | trim error [urad] | heel error [urad] |")
+    L.append("| case | lattice [m] | levels solved | levels checked | sinkage error [mm] | relative | trim error "
+             "[urad] | heel error [urad] |")
     L.append("|---|---|---|---|---|---|---|---|")
     for name, step, n, nm, es, rel, et, eh in sq:
         L.append(f"| {name} | {step:g} | {n} | {nm} | {1e3 * es:.3f} | {rel:.1e} | {1e6 * et:.3f} | {1e6 * eh:.3f} |")
     L.append("\nKeel motion of the seed ship (300 panels, 12 frequencies, JONSWAP Hs 2.5 m, Tp 13 s, 165 deg, "
              "cos-2s s = 10, 6 m/s): standard deviation per keel point at h/T = 1.2 and 1.35, the value "
              "interpolated linearly in T/h at 1.275, and a direct solve there:\n")
-    L.append("| keel point | sigma at 1.2 [m] | sigma at 1.35 [m] | interpolated at 1.275 [m] | solved at 1.275 [m] | relative error |")
+    L.append("| keel point | sigma at 1.2 [m] | sigma at 1.35 [m] | interpolated at 1.275 [m] | solved at "
+             "1.275 [m] | relative error |")
     L.append("|---|---|---|---|---|---|")
     for k, nm in enumerate(("bow", "stern", "bilge port (x = -60 m)", "bilge starboard (x = -60 m)")):
         L.append(f"| {nm} | {sig[1.2][k]:.4f} | {sig[1.35][k]:.4f} | {sig_i[k]:.4f} | {sig[1.275][k]:.4f} | "

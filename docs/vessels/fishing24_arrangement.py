@@ -46,7 +46,8 @@ def main() -> None:
     out.append(f"| forecastle | x = {fc.x_aft_m:+.2f} m to the stem at the deck ({fc.x_fore_m:+.2f} m), "
                f"{fc.height_m:.2f} m, aft end {fc.aft_end}; weathertight volume {a.blocks[0][1].volume:.1f} m^3 |")
     for h in a.deckhouses:
-        out.append(f"| {h.name} | on the {h.on}, x = {h.x_aft_m:+.2f} to {h.x_fore_m:+.2f} m, {h.breadth_m:.2f} m wide, "
+        out.append(f"| {h.name} | on the {h.on}, x = {h.x_aft_m:+.2f} to {h.x_fore_m:+.2f} m, "
+                   f"{h.breadth_m:.2f} m wide, "
                    f"{h.height_m:.2f} m high, {'weathertight' if h.weathertight else 'not weathertight'}; counts in "
                    f"GZ: {'yes' if h.weathertight and h.on == 'deck' else 'no (IS Code 2008 B 3.6.2.6)'} |")
     for w, ws in zip(a.wells, s["wells"], strict=False):

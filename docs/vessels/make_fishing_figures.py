@@ -151,13 +151,15 @@ def main() -> None:
     out.append("| quantity | value |\n|---|---|")
     rows = [
         ("panels", f"{mesh.n_panels}"),
-        ("displacement volume at T (mesh)", f"{h.displacement_m3:.2f} m^3 ({1.025 * h.displacement_m3:.1f} t in sea water)"),
+        ("displacement volume at T (mesh)", f"{h.displacement_m3:.2f} m^3 "
+                                            f"({1.025 * h.displacement_m3:.1f} t in sea water)"),
         ("C_b from the mesh / analytic form", f"{h.displacement_m3 / (L * B * T):.4f} / {form['block_coefficient']:.4f}"),
         ("C_wp from the mesh", f"{h.waterplane_area_m2 / (L * B):.4f}"),
         ("C_m, C_p (form)", f"{form['midship_coefficient']:.3f}, {form['prismatic_coefficient']:.3f}"),
         ("LCB (mesh)", f"{h.lcb_m:+.3f} m from midship"),
         ("KB, BM, KM (mesh)", f"{h.vcb_m:.3f} m, {h.bm_m:.3f} m, {h.km_m:.3f} m"),
-        ("deadrise at keel amidships, half angle of entrance", f"{form['deadrise_midship_deg']:.1f} deg, {form['entrance_half_angle_deg']:.1f} deg"),
+        ("deadrise at keel amidships, half angle of entrance", f"{form['deadrise_midship_deg']:.1f} deg, "
+                                                               f"{form['entrance_half_angle_deg']:.1f} deg"),
         ("freeboard amidships", f"{vessel.depth_m - T:.2f} m"),
         ("freeing ports per side", f"{len(ports)} x {ports[0].length_m:.2f} m x {ports[0].height_m:.2f} m = {fp['fitted_area_m2']['port']:.3f} m^2 (required {fp['required_area_per_side_m2']:.3f} m^2, rule '{fp['rule']}')"),
         ("freeing-port centres (x, m)", ", ".join(f"{q.x_m:+.2f}" for q in ports)),
@@ -181,7 +183,8 @@ def main() -> None:
         out.append(f"| {depth:.2f} | {depth - T:.2f} | {'met' if r.passed else 'NOT met'} | {r.governing.name} | "
                    f"{100 * r.governing.margin:+.1f}% | {r['gz_30'].attained:.3f} | {r['phi_max'].attained:.1f} |")
     out.append("\n### Sensitivity: a closed forecastle 1.80 m high (ICLL standard height), not in the entry\n")
-    out.append("| forecastle length (m) | KG 2.64: governing, margin | vanishing angle KG 2.64 (deg) | KG 3.04: max GZ (m) | vanishing angle KG 3.04 (deg) |")
+    out.append("| forecastle length (m) | KG 2.64: governing, margin | vanishing angle KG 2.64 (deg) | KG 3.04: max GZ "
+               "(m) | vanishing angle KG 3.04 (deg) |")
     out.append("|---|---|---|---|---|")
     for fcl, ((c1, r1), (c2, _)) in variants:
         v1, v2 = c1.vanishing_angle_rad, c2.vanishing_angle_rad
@@ -191,7 +194,8 @@ def main() -> None:
     for kg in KGS_M:
         r = reports[kg]
         out.append(f"\n### IS Code 2008 fishing-vessel criteria at KG {kg:.2f} m: "
-                   f"{'MET' if r.passed else 'NOT MET'}; governing: {r.governing.name} ({100 * r.governing.margin:+.1f}%)\n")
+                   f"{'MET' if r.passed else 'NOT MET'}; governing: {r.governing.name} "
+                   f"({100 * r.governing.margin:+.1f}%)\n")
         out.append(r.markdown())
     block = "\n".join(out)
     text = DOC.read_text()

@@ -152,7 +152,8 @@ def test_sign_in_submit_watch_open_and_download(browser, served, tmp_path):
     page.wait_for_function("i => i.complete && i.naturalWidth > 0", arg=img)
     src = img.get_attribute("src")
     assert src.startswith("blob:")
-    svg = page.evaluate("async u => { const r = await fetch(u); return [r.headers.get('content-type'), await r.text()]; }", src)
+    svg = page.evaluate("async u => { const r = await fetch(u); return "
+                        "[r.headers.get('content-type'), await r.text()]; }", src)
     assert svg[0] == "image/svg+xml" and "<svg" in svg[1]
     assert page.locator("#offsets-table tbody tr").count() == 2
     assert page.locator("#offsets-table thead th").first.text_content() == "offset [m]"
@@ -161,7 +162,8 @@ def test_sign_in_submit_watch_open_and_download(browser, served, tmp_path):
         figures.append("pressure")
     for name in figures:
         page.wait_for_selector(f"#plot-{name} img", timeout=60_000)
-    page.wait_for_function("() => [...document.querySelectorAll('figure.plot img')].every(i => i.complete && i.naturalWidth > 0)")
+    page.wait_for_function("() => [...document.querySelectorAll('figure.plot img')].every(i => "
+                           "i.complete && i.naturalWidth > 0)")
     page.screenshot(path=str(ARTIFACTS / "dashboard-result.png"), full_page=True)
 
     # redraw the offset figures at another speed; a speed beyond the model's limit is refused on the field
@@ -311,7 +313,8 @@ def test_campaign_submit_watch_progress_open_matrices_and_download(browser, serv
         page.screenshot(path=str(ARTIFACTS / "campaign-timeout.png"))
         raise AssertionError(f"campaign not finished:\n{serve.tail()}") from None
     print(f"campaign finished {time.monotonic() - t0:.1f} s after submission")
-    assert page.evaluate("[document.querySelector('#camp-progress').value, document.querySelector('#camp-progress').max]") == [2, 2]
+    assert page.evaluate("[document.querySelector('#camp-progress').value, "
+                         "document.querySelector('#camp-progress').max]") == [2, 2]
     assert "2 of 2 realisations done (100 %)" in page.text_content("#camp-progress-text")
     assert page.is_hidden("#camp-cancel")
 
