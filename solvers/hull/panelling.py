@@ -55,7 +55,8 @@ CORNER_ANGLE_RAD: float = math.radians(35.0)
 CLOSURE_TOL: float = 3e-4
 
 
-def resolve_density(panel_size_m: float | None, n_panels: int | None, density: str | None = None) -> tuple[float | None, int | None]:
+def resolve_density(panel_size_m: float | None, n_panels: int | None,
+                    density: str | None = None) -> tuple[float | None, int | None]:
     if density is not None:
         if density not in MESH_DENSITIES:
             raise InputError("mesh", f"unknown mesh density {density!r}; known: {', '.join(MESH_DENSITIES)}")

@@ -238,7 +238,8 @@ def limiting_kg_m(mesh, draft_m: float, kg_lo_m: float, kg_hi_m: float, heel_rad
     phi = np.radians(np.arange(0.0, 90.0 + 1e-9, 2.5)) if heel_rad is None else np.asarray(heel_rad, float)
 
     def report(kg):
-        return criteria(gz_curve(mesh, kg, phi, draft_m=draft_m, free_trim=free_trim), downflooding_rad=downflooding_rad)
+        return criteria(gz_curve(mesh, kg, phi, draft_m=draft_m, free_trim=free_trim),
+                        downflooding_rad=downflooding_rad)
 
     if not report(lo).passed:
         raise InputError("kg_lo_m", f"the criteria are not met at KG {lo:g} m: no limiting KG in the bracket")

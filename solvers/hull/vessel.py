@@ -293,7 +293,8 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
         edge = hull.deck_edge_m
         if edge is None:
             edge = deck_edge_from_mesh(hull.mesh, draft)
-        meta = {k: v for k, v in hull.meta.items() if k not in ("freeing_ports", "well")}  # the hull's own bulwark: replaced
+        # the hull's own bulwark: replaced
+        meta = {k: v for k, v in hull.meta.items() if k not in ("freeing_ports", "well")}
         hull = replace(hull, bulwark=None, freeing_ports=[], deck_edge_m=edge, meta=meta)
     if draft > depth * (1 + 1e-9):
         raise InputError("draft_m", f"draft {draft:g} m must not exceed the depth {depth:g} m")

@@ -486,7 +486,8 @@ def _hull_mesh(form: FishingForm, name: str) -> tuple[Mesh, np.ndarray, np.ndarr
 
 
 # --- freeing ports ---------------------------------------------------------------------
-def required_freeing_port_area_m2(bulwark_length_m: float, lpp_m: float, bulwark_height_m: float, rule: str = "fishing") -> float:
+def required_freeing_port_area_m2(bulwark_length_m: float, lpp_m: float, bulwark_height_m: float,
+                                  rule: str = "fishing") -> float:
     """Minimum freeing-port area on EACH side for one well, m^2.
 
     ``rule="fishing"``: A = K l, K = 0.07 for L >= 24 m, 0.035 for L <= 12 m,
@@ -571,7 +572,8 @@ def _explicit_ports(p: FishingHullParams) -> list[FreeingPort]:
                           f"{FIELD}.freeing_ports")
 
 
-def explicit_ports(items: list, x_aft_m: float, x_fore_m: float, bulwark_height_m: float, pre: str) -> list[FreeingPort]:
+def explicit_ports(items: list, x_aft_m: float, x_fore_m: float, bulwark_height_m: float,
+                   pre: str) -> list[FreeingPort]:
     """Freeing ports given one by one ``{x_m, length_m, height_m, side, sill_m}``, checked against the well."""
     ports = []
     bh = bulwark_height_m
@@ -642,7 +644,8 @@ def build(params: dict) -> HullGeometry:
             np.interp(xs, deck_edge[:, 0], deck_edge[:, 1]),
             np.interp(xs, deck_edge[:, 0], deck_edge[:, 2]) + p.bulwark_height_m,
         ])
-        bulwark = Bulwark(height_m=p.bulwark_height_m, x_aft_m=p.bulwark_x_aft_m, x_fore_m=p.bulwark_x_fore_m, top_m=top)
+        bulwark = Bulwark(height_m=p.bulwark_height_m, x_aft_m=p.bulwark_x_aft_m, x_fore_m=p.bulwark_x_fore_m,
+                          top_m=top)
         required = required_freeing_port_area_m2(bulwark.length_m, p.lpp_m, p.bulwark_height_m, p.freeing_port_rule)
         if isinstance(p.freeing_ports, list):
             ports = _explicit_ports(p)
