@@ -304,7 +304,8 @@ def draft_for_displacement(mesh: Mesh, displacement_m3: float, heel_rad: float =
     span = hi - lo
     # the waterplane through (0, 0, T) inclined: widen the bracket by the slope
     ext = np.abs(mesh.vertices[:, :2]).max(axis=0)
-    pad = ext[0] * abs(math.tan(trim_rad)) + ext[1] * abs(math.tan(heel_rad)) if abs(heel_rad) < 1.5 and abs(trim_rad) < 1.5 else None
+    pad = (ext[0] * abs(math.tan(trim_rad)) + ext[1] * abs(math.tan(heel_rad))
+           if abs(heel_rad) < 1.5 and abs(trim_rad) < 1.5 else None)
     if pad is None:
         raise InputError("heel_rad", "draft_for_displacement needs |heel| and |trim| below 1.5 rad; "
                                      "use stability.equilibrium")

@@ -117,7 +117,8 @@ def _curve_arrays(gz_curve):
         try:
             heel, gz = gz_curve
         except (TypeError, ValueError):
-            raise InputError("gz_curve", "must be a GZ curve (heel_rad, gz_m) or an object with those attributes") from None
+            raise InputError("gz_curve",
+                             "must be a GZ curve (heel_rad, gz_m) or an object with those attributes") from None
     try:
         heel = np.asarray(heel, dtype=float).ravel()
         gz = np.asarray(gz, dtype=float).ravel()

@@ -270,7 +270,8 @@ class ShallowWaterSolver:
         # Grad_f: (nf x n) Phi_b - Phi_a; Avg_f: (nf x n) mean of the two cells' H
         self._grad_f = sp.csr_matrix((np.r_[np.ones(nf), -np.ones(nf)], (np.r_[rows, rows], np.r_[self._fb, self._fa])),
                                      shape=(nf, n))
-        self._avg_f = sp.csr_matrix((np.full(2 * nf, 0.5), (np.r_[rows, rows], np.r_[self._fb, self._fa])), shape=(nf, n))
+        self._avg_f = sp.csr_matrix((np.full(2 * nf, 0.5), (np.r_[rows, rows], np.r_[self._fb, self._fa])),
+                                    shape=(nf, n))
         # divergence: net inflow into each cell = sum over faces (+ into a, - into b) of flux
         self._div = self._grad_f.T.tocsr()
         # Dirichlet ends x = xf[0], xf[-1]: Phi = -U x there, half-cell distance

@@ -151,7 +151,8 @@ def squat_from_forces(forces_unit: np.ndarray, ship: ShipParticulars, depth_m: f
     res = squat_at_speed(np.asarray(forces_unit, float) * speed_m_s**2, ship, depth_m, offset_m, speed_m_s,
                          rho, g, hb, fac)
     if required_ukc_m is not None:
-        unit = squat_from_forces(forces_unit, ship, depth_m, offset_m, 1.0, rho, g, None, bed_depth_m) if speed_m_s != 1.0 else res
+        unit = (squat_from_forces(forces_unit, ship, depth_m, offset_m, 1.0, rho, g, None, bed_depth_m)
+                if speed_m_s != 1.0 else res)
         u, why = allowable_speed(unit.sinkage_max_m, hb - ship.draft_m, required_ukc_m, depth_m, g)
         if u > speed_cap_m_s:
             u, why = speed_cap_m_s, "speed_limit"

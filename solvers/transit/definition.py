@@ -288,7 +288,8 @@ def _tide(d) -> TideSeries | HarmonicTide:
         else:
             key, period_h = "speed_deg_h", 360.0 / require_positive_finite(p + ".speed_deg_h", c["speed_deg_h"])
         if not MIN_PERIOD_H <= period_h <= MAX_PERIOD_H:
-            raise InputError(f"{p}.{key}", f"the period {period_h:g} h is not in [{MIN_PERIOD_H:g}, {MAX_PERIOD_H:g}] h")
+            raise InputError(f"{p}.{key}",
+                             f"the period {period_h:g} h is not in [{MIN_PERIOD_H:g}, {MAX_PERIOD_H:g}] h")
         omegas.append(2 * math.pi / (3600.0 * period_h))
         phases.append(math.radians(require_finite(p + ".phase_deg", c.get("phase_deg", 0.0))))
     if abs(mean) + sum(amps) > MAX_TIDE_LEVEL_M:

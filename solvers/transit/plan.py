@@ -458,7 +458,8 @@ class TransitPlan:
             deps.append({
                 "departure_utc": format_utc(d),
                 "p_touch": float(ev["p_touch"][k]),
-                "expected_touches": float(ev["expected_touches"][k]) if math.isfinite(ev["expected_touches"][k]) else None,
+                "expected_touches": (float(ev["expected_touches"][k]) if math.isfinite(ev["expected_touches"][k])
+                                     else None),
                 "min_net_ukc_m": net if math.isfinite(net) else None,
                 "limiting_leg": names[int(ev["limiting_leg"][k])],
                 "limiting_keel_point": KEEL_POINTS[int(ev["limiting_keel_point"][k])],

@@ -167,7 +167,8 @@ class WaveRealisation:
         self.frequency_sampling = frequency_sampling
         self.spectrum = spectrum
         self.random_amplitudes = bool(random_amplitudes)
-        self.band_energy_m2 = 0.5 * a ** 2 if band_energy_m2 is None else np.asarray(band_energy_m2, dtype=float).ravel()
+        self.band_energy_m2 = (0.5 * a ** 2 if band_energy_m2 is None
+                               else np.asarray(band_energy_m2, dtype=float).ravel())
         if self.band_energy_m2.shape != a.shape:
             raise InputError("band_energy_m2", "must have one value per component")
         for arr in (a, w, b, p, self.wavenumber_rad_m):

@@ -272,7 +272,8 @@ class JonswapSpectrum(WaveSpectrum):
         return (self.hs_m, self._tp_s, self.gamma, self.sigma_below, self.sigma_above)
 
     def __repr__(self):
-        return "JonswapSpectrum(hs_m={!r}, tp_s={!r}, gamma={!r}, sigma_below={!r}, sigma_above={!r})".format(*self._key())
+        return ("JonswapSpectrum(hs_m={!r}, tp_s={!r}, gamma={!r}, sigma_below={!r}, sigma_above={!r})"
+                .format(*self._key()))
 
     def __eq__(self, other):
         return type(other) is type(self) and self._key() == other._key()

@@ -354,7 +354,8 @@ class FishingForm:
             "section_blend_exponent_fore": float(self.s_fore),
             "section_blend_exponent_aft": float(self.s_aft),
             "deadrise_midship_deg": float(math.degrees(math.atan(p.draft_m / (self.n_mid * self.half_beam_m)))),
-            "entrance_half_angle_deg": float(math.degrees(math.atan(self.half_beam_m * self.wl_exponent / (0.5 * p.lpp_m)))),
+            "entrance_half_angle_deg": float(math.degrees(math.atan(self.half_beam_m * self.wl_exponent
+                                                                    / (0.5 * p.lpp_m)))),
         }
 
     # --- sections ---------------------------------------------------------------------
