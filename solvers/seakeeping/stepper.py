@@ -496,9 +496,12 @@ def _record(k, t, y, sea, ship, has_sea, t_out, mot, zeta, vol, rel, m0, coef0, 
         py = np.empty(2)
         pz = np.empty(2)
         for j in range(2):
-            px[j] = ship.side_body[j, 0] * rot[0, 0] + ship.side_body[j, 1] * rot[0, 1] + ship.side_body[j, 2] * rot[0, 2] + y[0]
-            py[j] = ship.side_body[j, 0] * rot[1, 0] + ship.side_body[j, 1] * rot[1, 1] + ship.side_body[j, 2] * rot[1, 2] + y[1]
-            pz[j] = ship.side_body[j, 0] * rot[2, 0] + ship.side_body[j, 1] * rot[2, 1] + ship.side_body[j, 2] * rot[2, 2] + y[2]
+            px[j] = (ship.side_body[j, 0] * rot[0, 0] + ship.side_body[j, 1] * rot[0, 1]
+                     + ship.side_body[j, 2] * rot[0, 2] + y[0])
+            py[j] = (ship.side_body[j, 0] * rot[1, 0] + ship.side_body[j, 1] * rot[1, 1]
+                     + ship.side_body[j, 2] * rot[1, 2] + y[1])
+            pz[j] = (ship.side_body[j, 0] * rot[2, 0] + ship.side_body[j, 1] * rot[2, 1]
+                     + ship.side_body[j, 2] * rot[2, 2] + y[2])
         if has_sea:
             s = _record_level(px, py, t, amp, sea, m0, coef0)
         else:

@@ -342,8 +342,10 @@ def _deck_rate_and_loads(volume_m3, position_m, rotation, velocity, centres_body
     sum_aw = 0.0
     for j in range(n):
         if level - zc[j] > 0.0:
-            rx = rotation[0, 0] * centres_body[j, 0] + rotation[0, 1] * centres_body[j, 1] + rotation[0, 2] * centres_body[j, 2]
-            ry = rotation[1, 0] * centres_body[j, 0] + rotation[1, 1] * centres_body[j, 1] + rotation[1, 2] * centres_body[j, 2]
+            rx = (rotation[0, 0] * centres_body[j, 0] + rotation[0, 1] * centres_body[j, 1]
+                  + rotation[0, 2] * centres_body[j, 2])
+            ry = (rotation[1, 0] * centres_body[j, 0] + rotation[1, 1] * centres_body[j, 1]
+                  + rotation[1, 2] * centres_body[j, 2])
             w = velocity[2] + velocity[3] * ry - velocity[4] * rx
             sum_a += ah[j]
             sum_aw += ah[j] * w
@@ -354,8 +356,10 @@ def _deck_rate_and_loads(volume_m3, position_m, rotation, velocity, centres_body
     for j in range(n):
         depth = level - zc[j]
         if depth > 0.0:
-            rx = rotation[0, 0] * centres_body[j, 0] + rotation[0, 1] * centres_body[j, 1] + rotation[0, 2] * centres_body[j, 2]
-            ry = rotation[1, 0] * centres_body[j, 0] + rotation[1, 1] * centres_body[j, 1] + rotation[1, 2] * centres_body[j, 2]
+            rx = (rotation[0, 0] * centres_body[j, 0] + rotation[0, 1] * centres_body[j, 1]
+                  + rotation[0, 2] * centres_body[j, 2])
+            ry = (rotation[1, 0] * centres_body[j, 0] + rotation[1, 1] * centres_body[j, 1]
+                  + rotation[1, 2] * centres_body[j, 2])
             w = velocity[2] + velocity[3] * ry - velocity[4] * rx
             p = rho * w * (dlevel - w) + rho * g * depth
             fz = -p * az[j]
