@@ -114,7 +114,8 @@ def build_model(vessel, kg_m: float | None = None, speed_m_s: float = 0.0, *, hu
                 hydrodynamics: bool = True, wetted_panels: int = DEFAULT_WETTED_PANELS, omega_rad_s=None,
                 headings_rad=None, cache_dir=None, radii_of_gyration_m=None,
                 roll_damping=None, roll_damping_linear_n_m_s: float | None = None,
-                roll_damping_quadratic_n_m_s2: float | None = None, course: CourseKeeping | None = None, discharge_coefficient_top: float = 0.6,
+                roll_damping_quadratic_n_m_s2: float | None = None, course: CourseKeeping | None = None,
+                discharge_coefficient_top: float = 0.6,
                 discharge_coefficient_port: float = 0.6, non_return_ports: bool = False,
                 rho_kg_m3: float = RHO_SEA_WATER_KG_M3) -> SeakeepingModel:
     """A seakeeping model of ``vessel`` (a :class:`solvers.hull.vessel.Vessel`,

@@ -170,7 +170,8 @@ def ship_arrays(model, mass_fixed, weight_z: float) -> ShipArrays:
     if wells:
         d = wells[0]
         cat = np.concatenate
-        deck = (True, c(cat([w._centers for w in wells]), dtype=float), c(cat([w._area_vec for w in wells]), dtype=float),
+        deck = (True, c(cat([w._centers for w in wells]), dtype=float),
+                c(cat([w._area_vec for w in wells]), dtype=float),
                 c(cat([w._open_body for w in wells]), dtype=float), c(cat([w._open_w for w in wells]), dtype=float),
                 c(cat([w._open_h for w in wells]), dtype=float), c(cat([w._open_cd for w in wells]), dtype=float),
                 c(cat([w._open_nr for w in wells]), dtype=np.bool_), len(d.bulwark_top), float(d.rho_kg_m3),
@@ -187,7 +188,8 @@ def ship_arrays(model, mass_fixed, weight_z: float) -> ShipArrays:
     side = model.deck_side_points_body_m
     hull = model.hull
     return ShipArrays(
-        hull.corners_body, hull.is_triangle, hull.centre_body, hull.radius_m, hull.wet_table, float(hull.rho), float(hull.g), float(weight_z),
+        hull.corners_body, hull.is_triangle, hull.centre_body, hull.radius_m, hull.wet_table, float(hull.rho),
+        float(hull.g), float(weight_z),
         c(mass_fixed, dtype=float), c(model.mass.inertia_kg_m2, dtype=float),
         float(model.roll_damping_linear_n_m_s), float(model.roll_damping_quadratic_n_m_s2),
         float(model._k_yaw), float(model._c_yaw), c(model._k_track, dtype=float), c(model._c_track, dtype=float),

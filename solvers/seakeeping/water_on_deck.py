@@ -166,7 +166,8 @@ class DeckModel:
                 sill = pts[k, 2]
                 if zp[k] >= inside:
                     if not port.non_return:
-                        total += self._weir(zp[k], inside, sill, port.width_m, port.discharge_coefficient, port.height_m)
+                        total += self._weir(zp[k], inside, sill, port.width_m, port.discharge_coefficient,
+                                            port.height_m)
                 else:
                     total -= self._weir(inside, zp[k], sill, port.width_m, port.discharge_coefficient, port.height_m)
         return total

@@ -607,7 +607,8 @@ class SurfaceGradient:
             cc, nn, owner = c, nrm, np.arange(n)
         kq = min(3 * k + 1, len(cc))
         dist, idx = cKDTree(cc).query(c, k=kq)
-        rows, cols, vals, degenerate = _ls_stencils(np.ascontiguousarray(c), np.ascontiguousarray(nrm), np.ascontiguousarray(cc),
+        rows, cols, vals, degenerate = _ls_stencils(np.ascontiguousarray(c), np.ascontiguousarray(nrm),
+                                                    np.ascontiguousarray(cc),
                                         np.ascontiguousarray(nn), owner.astype(np.int64),
                                         np.ascontiguousarray(idx, dtype=np.int64), int(k), self.quadratic)
 

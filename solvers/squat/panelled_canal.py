@@ -289,7 +289,8 @@ class PanelledCanalSolver:
         if distance_ratio is not None:
             distance_ratio = require_positive_finite("distance_ratio", distance_ratio)
         self.distance_ratio = distance_ratio
-        if max_canal_panels is not None and (isinstance(max_canal_panels, bool) or not float(max_canal_panels).is_integer()
+        if max_canal_panels is not None and (isinstance(max_canal_panels,
+                                                        bool) or not float(max_canal_panels).is_integer()
                                              or max_canal_panels < 1):
             raise InputError("max_canal_panels", f"must be a positive integer, got {max_canal_panels!r}")
         budget = MAX_CANAL_PANELS if max_canal_panels is None else int(max_canal_panels)

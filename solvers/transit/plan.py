@@ -504,7 +504,8 @@ class TransitPlan:
                 "depth_ratios": [None if math.isinf(r) else float(r) for r in lm.ratios],
                 "sigma_m": {n: [float(math.sqrt(m)) for m in lm.m0[:, k]] for k, n in enumerate(KEEL_POINTS)},
                 "tz_s": {n: [float(2 * math.pi * math.sqrt(a / b)) if b > 0 else None
-                             for a, b in zip(lm.m0[:, k], lm.m2[:, k], strict=True)] for k, n in enumerate(KEEL_POINTS)},
+                             for a, b in zip(lm.m0[:, k], lm.m2[:, k], strict=True)] for k,
+                             n in enumerate(KEEL_POINTS)},
                 "energy_fraction": [float(f) for f in lm.energy_fraction],
             }
         return d

@@ -573,7 +573,8 @@ def _check_keel_rise(sac: EndedCurve, cm: float, tr: Transom, lpp_m: float) -> N
     if need <= SECTION_COEFFICIENT_MAX:
         return
     ok = [r for r in np.arange(tr.keel_rise_ratio, 0.049, -0.01)
-          if worst(Transom(tr.immersion_ratio, tr.width_ratio, tr.section_coefficient, r))[1] <= SECTION_COEFFICIENT_MAX]
+          if worst(Transom(tr.immersion_ratio, tr.width_ratio, tr.section_coefficient, r))[1]
+          <= SECTION_COEFFICIENT_MAX]
     hint = f"; at most about {ok[0]:.2f} fits" if ok else ""
     raise InputError(f"{FIELD}.transom.keel_rise_ratio",
                      f"the keel rising over {tr.keel_rise_ratio:g} Lpp reaches under sections too full for it "
@@ -674,7 +675,8 @@ def validate(params: dict) -> dict:
     p["transom"] = {
         "immersion_ratio": number(f("transom.immersion_ratio"), o["immersion_ratio"], 0.02, 0.4, lenient=True),
         "width_ratio": number(f("transom.width_ratio"), o["width_ratio"], 0.1, 0.95, lenient=True),
-        "section_coefficient": number(f("transom.section_coefficient"), o["section_coefficient"], 0.5, 0.99, lenient=True),
+        "section_coefficient": number(f("transom.section_coefficient"), o["section_coefficient"], 0.5, 0.99,
+                                      lenient=True),
         "keel_rise_ratio": number(f("transom.keel_rise_ratio"), o["keel_rise_ratio"], 0.05, 0.45, lenient=True),
     }
     p["flare_ratio"] = number(f("flare_ratio"), params.get("flare_ratio", 0.5), 0.0, 2.0, lenient=True)
@@ -716,7 +718,8 @@ def _design(p: dict) -> ContainerHullDesign:
                {"m0": cp_field, "xc": (f"{FIELD}.lcb_m", "lcb_m", lambda v: v * L)})
     _check_keel_rise(sac, cm, tr, L)
     dwl_targets = {"m0": p["cwp"], "xc": p["lcf_m"] / L}
-    fields = {"m0": (f"{FIELD}.waterplane_coefficient", "waterplane_coefficient", lambda v: v), "xc": (f"{FIELD}.lcf_m", "lcf_m", lambda v: v * L)}
+    fields = {"m0": (f"{FIELD}.waterplane_coefficient", "waterplane_coefficient", lambda v: v),
+              "xc": (f"{FIELD}.lcf_m", "lcf_m", lambda v: v * L)}
     if p["if_m4"] is not None:
         dwl_targets["i2"] = p["if_m4"] / (B * L**3)
         fields["i2"] = (f"{FIELD}.if_m4", "if_m4", lambda v: v * B * L**3)
@@ -896,7 +899,8 @@ def _assemble(d: ContainerHullDesign, p: dict):
     deck_edge = np.column_stack([x[:nx], bd, np.full(nx, D)])
     mesh = Mesh(verts, faces, name=p["name"])
     stations = {"x_m": x[:nx], "half_breadth_m": b, "keel_height_m": d.keel_height_m(x[:nx]),
-                "superellipse_n": n_exp, "wineglass_p": p_exp, "bulb_half_breadth_m": ry, "section_area_m2": 2.0 * np.array(
+                "superellipse_n": n_exp, "wineglass_p": p_exp, "bulb_half_breadth_m": ry,
+                "section_area_m2": 2.0 * np.array(
                     [_half_area(ys[q], zs[q]) for q in range(nx)])}
     return mesh, deck_edge, stations
 
