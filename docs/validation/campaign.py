@@ -55,7 +55,8 @@ RECORDS = DATA / "seed-table1.records.jsonl"
 SCALING_JSON = DATA / "scaling.json"
 #: the service's figures (PNGs) of the saved run, referenced from campaign.md
 FIG_DIR = HERE / "campaign"
-FAIRWAY = [sys.executable, "-m", "app.cli"] if not Path("/work/venv/bin/fairway").is_file() else ["/work/venv/bin/fairway"]
+FAIRWAY = [sys.executable, "-m",
+           "app.cli"] if not Path("/work/venv/bin/fairway").is_file() else ["/work/venv/bin/fairway"]
 
 # the scaling subset: these cells of the seed campaign, four realisations each
 SCALING_CELLS = (("Baltic, KG 2.24 m", 3.0, 6.0, 0.0), ("Baltic, KG 2.24 m", 3.0, 6.0, 90.0),
@@ -335,7 +336,8 @@ def limits_section(run: dict) -> None:
     out("## 3. Limits: the largest Hs meeting every criterion")
     out()
     out("Criteria (Fairway's documented choices, docs/campaigns.md; the paper gives none): "
-        + ", ".join(f"{k} {v:g}" for k, v in crit.items() if v is not None and k.endswith(("_m", "_deg", "_m3", "limit")))
+        + ", ".join(f"{k} {v:g}" for k, v in crit.items() if v is not None and k.endswith(("_m", "_deg", "_m3",
+                                                                                           "limit")))
         + f"; exposure {crit['exposure_s']:g} s, risk {crit['risk']:g}.")
     out("Status: `bounded_above` = every grid point passes (the limit is at least the top Hs), `bounded_below` = "
         "the lowest point fails (the limit is below the grid), `interpolated` between a passing and a failing "

@@ -125,7 +125,8 @@ def main() -> int:
         diff = np.abs(sol.ship_forces(RHO) - plain).max() / np.abs(plain).max()
         lines.append(f"| {h.name} | {canal.width_m:g} x {canal.depth_m:g} | {s.n_panels} | "
                      f"{s.trailing_edge.n_strips} | {np.abs(sol.wake_jump_m2_s).max():.1e} | {diff:.1e} |")
-    lines += ["", "By symmetry the wake carries no jump there, so the lifting solve is the double body's to round-off.", ""]
+    lines += ["",
+              "By symmetry the wake carries no jump there, so the lifting solve is the double body's to round-off.", ""]
 
     # 2. Munk moment, wake removed
     lines += ["## 2. Munk moment with the wake removed (deep open water, drift 8 deg)", "",
@@ -315,7 +316,8 @@ def main() -> int:
         (y, y_ls, nv, nv_ls, circ), (_, _, nv0, nv0_ls, _) = row
         lines.append(f"| {h.name} | {h.mesh.n_panels} | {y:.5f} | {y_ls:.5f} | {circ:.5f} | {nv:.5f} | {nv_ls:.5f} | "
                      f"{nv0:.5f} | {nv0_ls:.5f} | {munk:.5f} |")
-    lines += ["", "Where the two differ: vertical velocity of the cross-flow on the Wigley 40x8 hull's port panels, row",
+    lines += ["",
+              "Where the two differ: vertical velocity of the cross-flow on the Wigley 40x8 hull's port panels, row",
               "by row up from the keel, mean over the hull's middle half and over its two end panels at each end",
               "(|x| > 0.4 L; drift 2 deg, wake removed, 1 m/s; the cross-flow runs under the keel from starboard",
               "to port, so up the port side: w > 0):", "",
@@ -349,7 +351,8 @@ def main() -> int:
               "and the lift are made (on single panels there it has the wrong sign). On the round-bilged spheroid (no "
               "sharp edge) both converge to the closed-form Munk moment",
               "(drift 8 deg, N over (m22 - m11) U^2 sin cos), the edge gradient with the larger constant:", "",
-              "| spheroid a/b = 2, panels | N / Munk, edge | N / Munk, least squares |", "|---|---|---|"] + sph_rows + [""]
+              "| spheroid a/b = 2, panels | N / Munk, edge | N / Munk, least squares |",
+              "|---|---|---|"] + sph_rows + [""]
     lines += ["Degenerate stencils. A least-squares stencil whose points lie on a line cannot give the",
               "derivative across it: a row of sliver panels (the DTC's and KCS's counter at fine panels, six KCS",
               "panels at medium) or the three collinear neighbours of the corner fallback (the DTC's boss end at",

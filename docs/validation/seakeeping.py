@@ -200,7 +200,8 @@ def fig2(info, ts):
     ax = fig.subplots(4, 1, sharex=True)
     for a, (key, lab, col) in zip(ax, (("heave_m", "heave [m]", "tab:green"), ("pitch_deg", "pitch [deg]\n(bow down +)", "tab:purple"),
                                        ("roll_deg", "roll [deg]\n(stbd down +)", "tab:red"),
-                                       ("wave_elevation_m", "wave elevation\nat midship [m]", "tab:gray")), strict=False):
+                                       ("wave_elevation_m", "wave elevation\nat midship [m]", "tab:gray")),
+                                       strict=False):
         a.plot(ts["t_s"], ts[key], lw=0.5, color=col)
         a.set_ylabel(lab)
         mark_events(a, info)

@@ -69,7 +69,8 @@ def rao_limits():
     v = load_vessel("mega-jumbo")
     ship = panel_wetted_hull(v.hull.mesh, 17.0, n_panels=300)
     for name, mesh, L, B, gm, omegas in (("box barge 100 x 20 x 5 m", box, 100.0, 20.0, 2.0, [0.05, 0.1, 0.2, 0.4]),
-                                         ("mega-jumbo, 300 panels", ship, v.lpp_m, v.beam_m, 5.0, [0.05, 0.1, 0.2, 0.3])):
+                                         ("mega-jumbo, 300 panels", ship, v.lpp_m, v.beam_m, 5.0, [0.05, 0.1, 0.2,
+                                                                                                   0.3])):
         body = rigid_body(mesh, gm, 1025.0, L, B)
         om = np.array(omegas)
         c = hydro_coefficients(mesh, math.inf, om, heads, body.cog_m, 1025.0)

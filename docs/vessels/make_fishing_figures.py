@@ -153,7 +153,8 @@ def main() -> None:
         ("panels", f"{mesh.n_panels}"),
         ("displacement volume at T (mesh)", f"{h.displacement_m3:.2f} m^3 "
                                             f"({1.025 * h.displacement_m3:.1f} t in sea water)"),
-        ("C_b from the mesh / analytic form", f"{h.displacement_m3 / (L * B * T):.4f} / {form['block_coefficient']:.4f}"),
+        ("C_b from the mesh / analytic form",
+         f"{h.displacement_m3 / (L * B * T):.4f} / {form['block_coefficient']:.4f}"),
         ("C_wp from the mesh", f"{h.waterplane_area_m2 / (L * B):.4f}"),
         ("C_m, C_p (form)", f"{form['midship_coefficient']:.3f}, {form['prismatic_coefficient']:.3f}"),
         ("LCB (mesh)", f"{h.lcb_m:+.3f} m from midship"),

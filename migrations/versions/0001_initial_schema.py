@@ -30,7 +30,8 @@ def upgrade() -> None:
     sa.Column('key_hash', sa.String(length=64), nullable=False),
     sa.Column('created_at', sa.DateTime(timezone=True), nullable=False),
     sa.Column('revoked_at', sa.DateTime(timezone=True), nullable=True),
-    sa.ForeignKeyConstraint(['org_id'], ['organisations.id'], name=op.f('fk_api_keys_org_id_organisations'), ondelete='CASCADE'),
+    sa.ForeignKeyConstraint(['org_id'], ['organisations.id'], name=op.f('fk_api_keys_org_id_organisations'),
+                            ondelete='CASCADE'),
     sa.PrimaryKeyConstraint('id', name=op.f('pk_api_keys')),
     sa.UniqueConstraint('prefix', name=op.f('uq_api_keys_prefix'))
     )
@@ -42,7 +43,8 @@ def upgrade() -> None:
     sa.Column('org_id', sa.String(length=32), nullable=False),
     sa.Column('size', sa.Integer(), nullable=False),
     sa.Column('created_at', sa.DateTime(timezone=True), nullable=False),
-    sa.ForeignKeyConstraint(['org_id'], ['organisations.id'], name=op.f('fk_batches_org_id_organisations'), ondelete='CASCADE'),
+    sa.ForeignKeyConstraint(['org_id'], ['organisations.id'], name=op.f('fk_batches_org_id_organisations'),
+                            ondelete='CASCADE'),
     sa.PrimaryKeyConstraint('id', name=op.f('pk_batches'))
     )
     with op.batch_alter_table('batches', schema=None) as batch_op:
@@ -57,7 +59,8 @@ def upgrade() -> None:
     sa.Column('response', sa.JSON(), nullable=False),
     sa.Column('headers', sa.JSON(), nullable=False),
     sa.Column('created_at', sa.DateTime(timezone=True), nullable=False),
-    sa.ForeignKeyConstraint(['org_id'], ['organisations.id'], name=op.f('fk_idempotency_records_org_id_organisations'), ondelete='CASCADE'),
+    sa.ForeignKeyConstraint(['org_id'], ['organisations.id'],
+                            name=op.f('fk_idempotency_records_org_id_organisations'), ondelete='CASCADE'),
     sa.PrimaryKeyConstraint('id', name=op.f('pk_idempotency_records')),
     sa.UniqueConstraint('org_id', 'key', name=op.f('uq_idempotency_records_org_id_key'))
     )
@@ -69,11 +72,13 @@ def upgrade() -> None:
     sa.Column('hydrostatics', sa.JSON(), nullable=False),
     sa.Column('mesh_sha256', sa.String(length=64), nullable=True),
     sa.Column('created_at', sa.DateTime(timezone=True), nullable=False),
-    sa.ForeignKeyConstraint(['org_id'], ['organisations.id'], name=op.f('fk_vessels_org_id_organisations'), ondelete='CASCADE'),
+    sa.ForeignKeyConstraint(['org_id'], ['organisations.id'], name=op.f('fk_vessels_org_id_organisations'),
+                            ondelete='CASCADE'),
     sa.PrimaryKeyConstraint('id', name=op.f('pk_vessels'))
     )
     with op.batch_alter_table('vessels', schema=None) as batch_op:
-        batch_op.create_index(batch_op.f('ix_vessels_org_id_created_at_id'), ['org_id', 'created_at', 'id'], unique=False)
+        batch_op.create_index(batch_op.f('ix_vessels_org_id_created_at_id'), ['org_id', 'created_at', 'id'],
+                              unique=False)
 
     op.create_table('jobs',
     sa.Column('id', sa.String(length=32), nullable=False),
@@ -96,14 +101,17 @@ def upgrade() -> None:
     sa.Column('celery_task_id', sa.Text(), nullable=True),
     sa.Column('time_limit_s', sa.Integer(), nullable=False),
     sa.CheckConstraint("kind IN ('squat_study', 'seakeeping_campaign')", name=op.f('ck_jobs_kind')),
-    sa.CheckConstraint("status IN ('queued', 'running', 'succeeded', 'failed', 'cancelled')", name=op.f('ck_jobs_status')),
+    sa.CheckConstraint("status IN ('queued', 'running', 'succeeded', 'failed', 'cancelled')",
+                       name=op.f('ck_jobs_status')),
     sa.ForeignKeyConstraint(['batch_id'], ['batches.id'], name=op.f('fk_jobs_batch_id_batches'), ondelete='SET NULL'),
-    sa.ForeignKeyConstraint(['org_id'], ['organisations.id'], name=op.f('fk_jobs_org_id_organisations'), ondelete='CASCADE'),
+    sa.ForeignKeyConstraint(['org_id'], ['organisations.id'], name=op.f('fk_jobs_org_id_organisations'),
+                            ondelete='CASCADE'),
     sa.PrimaryKeyConstraint('id', name=op.f('pk_jobs'))
     )
     with op.batch_alter_table('jobs', schema=None) as batch_op:
         batch_op.create_index(batch_op.f('ix_jobs_batch_id'), ['batch_id'], unique=False)
-        batch_op.create_index(batch_op.f('ix_jobs_org_id_kind_created_at_id'), ['org_id', 'kind', 'created_at', 'id'], unique=False)
+        batch_op.create_index(batch_op.f('ix_jobs_org_id_kind_created_at_id'), ['org_id', 'kind', 'created_at', 'id'],
+                              unique=False)
         batch_op.create_index(batch_op.f('ix_jobs_status_heartbeat_at'), ['status', 'heartbeat_at'], unique=False)
 
     op.create_table('squat_offset_results',
@@ -111,7 +119,8 @@ def upgrade() -> None:
     sa.Column('offset_index', sa.Integer(), nullable=False),
     sa.Column('offset_m', sa.Float(), nullable=False),
     sa.Column('payload', sa.JSON(), nullable=False),
-    sa.ForeignKeyConstraint(['job_id'], ['jobs.id'], name=op.f('fk_squat_offset_results_job_id_jobs'), ondelete='CASCADE'),
+    sa.ForeignKeyConstraint(['job_id'], ['jobs.id'], name=op.f('fk_squat_offset_results_job_id_jobs'),
+                            ondelete='CASCADE'),
     sa.PrimaryKeyConstraint('job_id', 'offset_index', name=op.f('pk_squat_offset_results'))
     )
 

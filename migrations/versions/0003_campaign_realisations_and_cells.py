@@ -34,7 +34,8 @@ def upgrade() -> None:
     sa.Column('seed', sa.JSON(), nullable=False),
     sa.Column('record', sa.JSON(), nullable=False),
     sa.Column('created_at', sa.DateTime(timezone=True), nullable=False),
-    sa.ForeignKeyConstraint(['job_id'], ['jobs.id'], name=op.f('fk_campaign_realisations_job_id_jobs'), ondelete='CASCADE'),
+    sa.ForeignKeyConstraint(['job_id'], ['jobs.id'], name=op.f('fk_campaign_realisations_job_id_jobs'),
+                            ondelete='CASCADE'),
     sa.PrimaryKeyConstraint('job_id', 'cell_index', 'realisation_index', name=op.f('pk_campaign_realisations'))
     )
 

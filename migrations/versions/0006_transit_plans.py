@@ -32,7 +32,8 @@ def upgrade() -> None:
     sa.Column('departure_index', sa.Integer(), nullable=False),
     sa.Column('go', sa.Boolean(), nullable=False),
     sa.Column('payload', sa.JSON(), nullable=False),
-    sa.ForeignKeyConstraint(['job_id'], ['jobs.id'], name=op.f('fk_transit_departures_job_id_jobs'), ondelete='CASCADE'),
+    sa.ForeignKeyConstraint(['job_id'], ['jobs.id'], name=op.f('fk_transit_departures_job_id_jobs'),
+                            ondelete='CASCADE'),
     sa.PrimaryKeyConstraint('job_id', 'departure_index', name=op.f('pk_transit_departures'))
     )
 

@@ -206,7 +206,8 @@ def test_a_study_waiting_with_no_worker_is_reported(browser, tmp_path, hull_data
 
         from tests.service.test_campaign_api import campaign
 
-        r = httpx.post(api.base_url + "/v1/seakeeping-campaigns", json=campaign(), headers={"X-API-Key": key}, timeout=60)
+        r = httpx.post(api.base_url + "/v1/seakeeping-campaigns", json=campaign(), headers={"X-API-Key": key},
+                       timeout=60)
         assert r.status_code == 202, r.text
         page, _ = new_page(browser, height=700)
         sign_in(page, api, key, "?queued_warn_s=2")
@@ -324,7 +325,8 @@ def test_campaign_submit_watch_progress_open_matrices_and_download(browser, serv
     assert matrix.locator("thead th").all_text_contents() == ["heading [deg]", "Hs 0.5 m, Tz 2.5 s", "Hs 1 m, Tz 2.5 s"]
     for cell in matrix.locator("tbody td").all():
         text = cell.text_content()
-        assert re.fullmatch(r"(-|\d+\.\d\d) / (-|\d+\.\d) / (-|\d+\.\d)( \(fails a criterion\))?|cap \(capsized\)", text), text
+        assert re.fullmatch(r"(-|\d+\.\d\d) / (-|\d+\.\d) / (-|\d+\.\d)( \(fails a criterion\))?|cap \(capsized\)",
+                            text), text
         assert cell.get_attribute("class") in ("pass", "fail", "cap")
     assert page.locator("#limits-table tbody tr").count() == 1
     assert page.locator("#polar-table tbody tr").count() == 2

@@ -27,7 +27,8 @@ pytestmark = pytest.mark.slow
 def _can_mount(tmp_path: Path) -> bool:
     d = tmp_path / "probe-mount"
     d.mkdir()
-    ok = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(d)], capture_output=True).returncode == 0
+    ok = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(d)],
+                        capture_output=True).returncode == 0
     if ok:
         subprocess.run(["umount", str(d)], check=True)
     return ok

@@ -132,7 +132,8 @@ def _clip_below_by_arrays(mesh: Mesh, normal, offset):
     p_ab, p_ac = new_id[:m1], new_id[m1:2 * m1]
     p_bc, p_ca = new_id[2 * m1:2 * m1 + m2], new_id[2 * m1 + m2:]
     faces = np.vstack([f[whole], np.column_stack([tri[full], tri[full][:, 2]]),
-                       np.column_stack([t1[:, 0], p_ab, p_ac, p_ac]), np.column_stack([t2[:, 0], t2[:, 1], p_bc, p_ca])])
+                       np.column_stack([t1[:, 0], p_ab, p_ac, p_ac]), np.column_stack([t2[:, 0], t2[:, 1], p_bc,
+                                                                                       p_ca])])
     seg = np.vstack([np.column_stack([p_ac, p_ab]), np.column_stack([p_ca, p_bc])])
     return np.vstack([v, pts]), faces, seg[seg[:, 0] != seg[:, 1]]
 

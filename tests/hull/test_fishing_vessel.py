@@ -95,7 +95,8 @@ def test_deck_sheer_camber_and_bulwark(fishing24):
     assert de[i_mid, 2] == pytest.approx(g.depth_m, abs=1e-3)
     assert de[0, 2] == pytest.approx(g.depth_m + hull["sheer_aft_m"], abs=1e-9)
     assert de[-1, 2] == pytest.approx(g.depth_m + hull["sheer_fore_m"], abs=1e-9)
-    assert de[-1, 1] == pytest.approx(0.0, abs=1e-12) and de[-1, 0] == pytest.approx(0.5 * g.lpp_m + hull["stem_rake_m"])
+    assert de[-1, 1] == pytest.approx(0.0, abs=1e-12) and de[-1,
+                                                             0] == pytest.approx(0.5 * g.lpp_m + hull["stem_rake_m"])
     # every deck-edge point is a mesh vertex
     d = np.linalg.norm(g.mesh.vertices[None, :, :] - de[:, None, :], axis=2).min(axis=1)
     assert d.max() < 1e-9

@@ -99,7 +99,8 @@ def test_parametric_dispatch_fills_particulars(monkeypatch):
 
     def fake(kind, params):
         seen.update(params, kind=kind)
-        return HullGeometry(mesh=make_box(100.0, 20.0, 10.0), lpp_m=100.0, beam_m=20.0, depth_m=10.0, design_draft_m=5.0)
+        return HullGeometry(mesh=make_box(100.0, 20.0, 10.0), lpp_m=100.0, beam_m=20.0, depth_m=10.0,
+                            design_draft_m=5.0)
 
     monkeypatch.setattr(parametric, "build_parametric", fake)
     v = load_vessel({"name": "p", "lpp_m": 100.0, "draft_m": 5.0, "beam_m": 20.0,

@@ -23,7 +23,8 @@ def test_side_force_adds_the_cross_flow_drag_scaled_by_u2():
     result, request = lifting_study(OFFSETS, drift_deg=5.0)
     data = side_force_data(result, request, speed_m_s=3.0)
     rows = sorted(result["offsets"], key=lambda r: r["offset_m"])
-    for panel, key, total, div in zip(data.panels, ("F2_N", "F6_Nm"), ("F2_total_N", "F6_total_Nm"), (1e3, 1e6), strict=False):
+    for panel, key, total, div in zip(data.panels, ("F2_N", "F6_Nm"), ("F2_total_N", "F6_total_Nm"), (1e3, 1e6),
+                                      strict=False):
         linear, _, with_cross_flow = panel.series
         assert FAIRWAY_LIFTING in linear.label and "cross-flow" in with_cross_flow.label
         assert linear.y == pytest.approx(tuple(9.0 * r[key] / div for r in rows))

@@ -133,7 +133,8 @@ def test_local_expansion_with_short_waves_and_a_deep_hull():
 
 def test_spread_sea_uses_the_direct_sums(fk):
     rng = np.random.default_rng(4)
-    sea = WaveRealisation(rng.uniform(0, 0.2, 10), rng.uniform(0.5, 2, 10), rng.uniform(0, 1, 10), rng.uniform(0, 6, 10))
+    sea = WaveRealisation(rng.uniform(0, 0.2, 10), rng.uniform(0.5, 2, 10), rng.uniform(0, 1, 10), rng.uniform(0, 6,
+                                                                                                               10))
     waves = WaveField(sea)
     assert not waves.long_crested
     pos, rot = np.array([0.0, 0.0, KG - T]), rotation_matrix(0.1, 0.0, 0.0)

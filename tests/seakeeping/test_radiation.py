@@ -95,4 +95,5 @@ def test_state_space_fit_rebuilds_a_and_b_within_5_percent():
 
 def test_bad_database_shape_is_refused():
     with pytest.raises(InputError, match="hydrodb"):
-        fit_radiation(np.linspace(0.1, 1, 5), np.zeros((5, 3, 3)), np.zeros((5, 3, 3)), np.zeros((3, 3)), length_scale_m=1.0)
+        fit_radiation(np.linspace(0.1, 1, 5), np.zeros((5, 3, 3)), np.zeros((5, 3, 3)), np.zeros((3, 3)),
+                      length_scale_m=1.0)

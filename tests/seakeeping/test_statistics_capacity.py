@@ -140,7 +140,8 @@ def test_both_readings_of_z_re():
     keep = res.t_s >= 20.0
     zr = res.relative_deck_m[keep, 0 if s["zr_side"] == "port" else 1]
     above = np.maximum(-zr, 0.0)
-    assert s["zr_apparent_max_m"] == pytest.approx(0.5, abs=5e-3) == float(above.max())  # 1 - 1.5 sin: 0.5 m at the crest
+    assert s["zr_apparent_max_m"] == pytest.approx(0.5,
+                                                   abs=5e-3) == float(above.max())  # 1 - 1.5 sin: 0.5 m at the crest
     assert s["zr_apparent_m0_m2"] == pytest.approx(float(np.var(above)), rel=1e-12)
     assert s["zr_apparent_m0_m2"] < 0.1 * s["zr_m0_m2"]
     assert s["zr_apparent_extreme_m"] == pytest.approx(

@@ -131,7 +131,8 @@ def test_solver_input_error_maps_to_422(service, monkeypatch):
 
 
 def test_malformed_json_is_422_problem(service):
-    r = service.client.post("/v1/squat-studies", content=b"{not json", headers={**service.h(), "Content-Type": "application/json"})
+    r = service.client.post("/v1/squat-studies", content=b"{not json", headers={**service.h(),
+                                                                                "Content-Type": "application/json"})
     assert_problem(r, 422)
 
 
@@ -151,7 +152,8 @@ def test_body_over_limit_is_413_problem(service):
         for _ in range(70):
             yield b" " * 1024
 
-    r = service.client.post("/v1/squat-studies", content=chunks(), headers={**service.h(), "Content-Type": "application/json"})
+    r = service.client.post("/v1/squat-studies", content=chunks(), headers={**service.h(),
+                                                                            "Content-Type": "application/json"})
     assert_problem(r, 413)
 
 
@@ -242,7 +244,8 @@ def test_keyset_pagination_and_filters(service):
     # time filters
     with session_scope(service.settings) as s:
         created = s.get(Job, ids[3]).created_at
-    after = service.client.get("/v1/squat-studies", params={"created_after": created.isoformat(), "vessel": "mega-jumbo",
+    after = service.client.get("/v1/squat-studies", params={"created_after": created.isoformat(),
+                                                            "vessel": "mega-jumbo",
                                                             "page_size": 10}, headers=service.h()).json()
     assert set(ids[4:]) <= {j["id"] for j in after["items"]} and ids[3] not in {j["id"] for j in after["items"]}
     before = service.client.get("/v1/squat-studies", params={"created_before": created.isoformat()},
@@ -253,13 +256,17 @@ def test_keyset_pagination_and_filters(service):
 def test_pagination_bad_input(service):
     assert_problem(service.client.get("/v1/squat-studies", params={"page_token": "garbage!"}, headers=service.h()),
                    422, "page_token")
-    assert_problem(service.client.get("/v1/squat-studies", params={"page_size": 11}, headers=service.h()), 422, "page_size")
-    assert_problem(service.client.get("/v1/squat-studies", params={"page_size": 0}, headers=service.h()), 422, "page_size")
-    assert_problem(service.client.get("/v1/squat-studies", params={"status": "done"}, headers=service.h()), 422, "status")
+    assert_problem(service.client.get("/v1/squat-studies", params={"page_size": 11}, headers=service.h()), 422,
+                   "page_size")
+    assert_problem(service.client.get("/v1/squat-studies", params={"page_size": 0}, headers=service.h()), 422,
+                   "page_size")
+    assert_problem(service.client.get("/v1/squat-studies", params={"status": "done"}, headers=service.h()), 422,
+                   "status")
     assert_problem(service.client.get("/v1/squat-studies", params={"created_after": "2026-01-01T00:00:00"},
                                       headers=service.h()), 422, "created_after")
     # an offset that moves the instant outside years 1..9999 in UTC (found by schemathesis: was a 500)
-    for field, value in (("created_after", "0001-01-01T00:00:00+01:00"), ("created_before", "9999-12-31T23:59:59-01:00")):
+    for field, value in (("created_after", "0001-01-01T00:00:00+01:00"), ("created_before",
+                                                                          "9999-12-31T23:59:59-01:00")):
         for path in ("/v1/squat-studies", "/v1/seakeeping-campaigns"):
             assert_problem(service.client.get(path, params={field: value}, headers=service.h()), 422, field)
 
@@ -283,9 +290,11 @@ def test_batch_creates_one_job_each_and_reports_them(service):
 
 def test_batch_limits_and_item_errors(service):
     item = {"kind": "squat_study", "request": study()}
-    assert_problem(service.client.post("/v1/batches", json={"requests": [item] * 6}, headers=service.h()), 422, "requests")
+    assert_problem(service.client.post("/v1/batches", json={"requests": [item] * 6}, headers=service.h()), 422,
+                   "requests")
     assert_problem(service.client.post("/v1/batches", json={"requests": []}, headers=service.h()), 422, "requests")
-    bad = [item, {"kind": "squat_study", "request": study(gm_m=-1)}, {"kind": "squat_study", "request": study(vessel="nope")}]
+    bad = [item, {"kind": "squat_study", "request": study(gm_m=-1)}, {"kind": "squat_study",
+                                                                      "request": study(vessel="nope")}]
     body = assert_problem(service.client.post("/v1/batches", json={"requests": bad}, headers=service.h()), 422)
     fields = [e["field"] for e in body["errors"]]
     assert "requests.1.request.gm_m" in fields

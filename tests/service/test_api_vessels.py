@@ -59,7 +59,8 @@ def test_upload_mesh_answers_hydrostatics_and_stores_by_hash(service, barge_stl)
 
     got = service.client.get(f"/v1/vessels/{v['id']}", headers=service.h())
     assert got.status_code == 200 and got.json()["hydrostatics"] == h
-    assert [x["id"] for x in service.client.get("/v1/vessels?source=organisation", headers=service.h()).json()["items"]] == [v["id"]]
+    assert [x["id"] for x in service.client.get("/v1/vessels?source=organisation",
+                                                headers=service.h()).json()["items"]] == [v["id"]]
     # tenancy
     assert_problem(service.client.get(f"/v1/vessels/{v['id']}", headers=service.h("beta")), 404)
     assert service.client.get("/v1/vessels?source=organisation", headers=service.h("beta")).json()["items"] == []
@@ -134,7 +135,8 @@ def test_catalogue_readable_by_every_organisation(service, real_solver, hull_dat
         assert v["hydrostatics"]["displacement_m3"] > 0.3
     assert service.client.get("/v1/vessels/kcs-model", headers=service.h("beta")).json()["name"] == "kcs-model"
     assert_problem(service.client.get("/v1/catalogue/vessels/no-such", headers=service.h()), 404)
-    assert service.client.post("/v1/squat-studies", json=study(vessel="kcs-model"), headers=service.h()).status_code == 202
+    assert service.client.post("/v1/squat-studies", json=study(vessel="kcs-model"),
+                               headers=service.h()).status_code == 202
 
 
 @pytest.mark.parametrize(
@@ -155,7 +157,8 @@ def test_solver_input_checks_at_the_edge(service, barge_stl, real_solver, over, 
     assert_problem(service.client.post("/v1/squat-studies", json=body, headers=service.h()), 422, field)
     batch = {"requests": [{"kind": "squat_study", "request": study(vessel=vid)},
                           {"kind": "squat_study", "request": body}]}
-    assert_problem(service.client.post("/v1/batches", json=batch, headers=service.h()), 422, f"requests.1.request.{field}")
+    assert_problem(service.client.post("/v1/batches", json=batch, headers=service.h()), 422,
+                   f"requests.1.request.{field}")
     assert service.dispatch.enqueued == []
 
 

@@ -312,7 +312,8 @@ def _check_files(svc, job_id, res, direct):
     for row, want, got in zip(legs, direct["legs"], res["legs"], strict=False):
         assert float(row["length_m"]) == want["length_m"] and float(row["charted_depth_m"]) == want["charted_depth_m"]
         assert float(row["window_min_net_ukc_m"]) == got["window_min_net_ukc_m"]
-        solved = [(z, r) for z, r in zip(want["squat"]["levels_m"], want["squat"]["results"], strict=True) if "refused" not in r]
+        solved = [(z, r) for z, r in zip(want["squat"]["levels_m"], want["squat"]["results"],
+                                         strict=True) if "refused" not in r]
         assert [float(z) for z in row["squat_levels_m"].split(";")] == [z for z, _ in solved]
         assert [float(x) for x in row["sinkage_max_m"].split(";")] == [r["sinkage_max_m"] for _, r in solved]
         assert row["hs_m"] == "" and row["sigma_bow_m"] == ""  # no waves on these legs

@@ -11,7 +11,8 @@ import pytest
 
 from tests.conftest import ROOT
 
-pytestmark = [pytest.mark.slow, pytest.mark.timeout(1200)]  # the first run on a fresh checkout compiles (minutes on 2 busy cores)
+pytestmark = [pytest.mark.slow,
+              pytest.mark.timeout(1200)]  # the first run on a fresh checkout compiles (minutes on 2 busy cores)
 
 COUNT_COMPILATIONS = r"""
 import json, sys, time

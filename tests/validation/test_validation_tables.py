@@ -183,7 +183,8 @@ def test_pattern_summary_groups_the_checks():
 def test_pattern_checks_ties_between_capsizes():
     cols = [(4, 6)]
     lo = _matrix("Baltic, KG 2.24 m", 2.24, cols, {0: [(1.0, 3.0, 1.0)], 30: ["cap"], 90: ["cap"], 180: [(1, 9, 1)]})
-    hi = _matrix("Baltic, KG 3.04 m", 3.04, cols, {0: [(1.0, 5.0, 1.0)], 30: ["cap"], 90: [(1, 40, 1)], 180: [(1, 9, 1)]})
+    hi = _matrix("Baltic, KG 3.04 m", 3.04, cols, {0: [(1.0, 5.0, 1.0)], 30: ["cap"], 90: [(1, 40, 1)], 180: [(1, 9,
+                                                                                                               1)]})
     got = {r["check"].split(":")[0]: r for r in t1.pattern_checks([lo, hi])}
     # KG 2.24: capsizes at 30 and 90 tie, 90 is beam: passes; KG 3.04: 30 only: fails
     assert got["beam/quartering dangerous"]["detail"].startswith("1/2")
