@@ -33,7 +33,15 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from tests.service._service_procs import (  # noqa: E402
-    TERMINAL, Api, Proc, backend_env, create_key, free_port, leftover_processes, service_env)
+    TERMINAL,
+    Api,
+    Proc,
+    backend_env,
+    create_key,
+    free_port,
+    leftover_processes,
+    service_env,
+)
 from tests.service.test_campaign_api import campaign  # noqa: E402
 from tests.service.test_campaign_e2e import expected_rows, get, realisation_rows, submit, wait  # noqa: E402
 from tests.service.test_campaign_faults import undisturbed_summaries  # noqa: E402
@@ -76,7 +84,7 @@ def main(argv=None) -> int:
             def run_reference() -> None:
                 try:
                     reference.extend(undisturbed_summaries(env, body))
-                except BaseException as exc:  # noqa: BLE001 - reported below
+                except BaseException as exc:  # reported below
                     ref_errors.append(f"{type(exc).__name__}: {str(exc)[-2000:]}")
 
             ref = threading.Thread(target=run_reference)
@@ -88,7 +96,7 @@ def main(argv=None) -> int:
                 # realisation tasks already sent run without a new claim), then a random moment later
                 attempt = kills[-1]["attempts"] if kills else 0
                 done = kills[-1]["done"] if kills else -1
-                job = wait(api, "alpha", job_id, lambda j: j["status"] in TERMINAL or (
+                job = wait(api, "alpha", job_id, lambda j, attempt=attempt, done=done: j["status"] in TERMINAL or (
                     j["status"] == "running" and (j["attempts"] > attempt or j["progress"]["done"] > done)),
                     args.timeout_s, tuple(procs))
                 delay = rng.uniform(0.0, 5.0)
@@ -115,8 +123,8 @@ def main(argv=None) -> int:
             cells = get(api, "alpha", f"{job_id}/cells").json()["items"]
             same = len(cells) == len(reference) and all(
                 {k: v for k, v in got.items() if k != "index"} == {k: v for k, v in want.items() if k != "index"}
-                for got, want in zip(cells, reference))
-            for got, want in zip(cells, reference):
+                for got, want in zip(cells, reference, strict=False))
+            for got, want in zip(cells, reference, strict=False):
                 diff = sorted(k for k in set(got) | set(want) if k != "index" and got.get(k) != want.get(k))
                 if diff:
                     print(f"cell {got.get('index')}: differs from the undisturbed run in {diff}")

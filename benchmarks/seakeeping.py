@@ -43,9 +43,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from solvers.seakeeping import build_model  # noqa: E402
-from solvers.seakeeping.simulation import DEFAULT_DT_S, simulate  # noqa: E402
-from solvers.waves import ITTCSpectrum, realise  # noqa: E402
+from solvers.seakeeping import build_model
+from solvers.seakeeping.simulation import DEFAULT_DT_S, simulate
+from solvers.waves import ITTCSpectrum, realise
 
 
 def naive_pressure_eval(corners, sea, t):
@@ -115,7 +115,7 @@ def term_split(arrays, states, reps=20):
         rot = stepper._rotation(y[3], y[4], y[5])
         pos = y[:3].copy()
         amp = sea.amp * stepper._ramp(t, sea.ramp_s)
-        for i in range(n):
+        for _i in range(n):
             work.cache_key[0] = np.nan  # no reuse of the row-0 coefficients: the cost of a first stage
             m0, coef0 = stepper.froude_krylov(t, pos, rot, amp, sea, ship, work)
         return m0, coef0
@@ -123,7 +123,7 @@ def term_split(arrays, states, reps=20):
     @njit
     def diffraction_loop(n, t, sea):
         f = np.zeros(6)
-        for i in range(n):
+        for _i in range(n):
             stepper.diffraction(t, 1.0, sea, f)
         return f
 
@@ -131,7 +131,7 @@ def term_split(arrays, states, reps=20):
     def radiation_loop(n, y, ship):
         f = np.zeros(6)
         dz = np.zeros(ship.rad_a.shape[0])
-        for i in range(n):
+        for _i in range(n):
             stepper.radiation(y, ship, f, dz)
         return f
 
@@ -144,7 +144,7 @@ def term_split(arrays, states, reps=20):
         m_deck = np.empty((6, 6))
         dvols = np.zeros(max(ship.n_wells, 1))
         v = 0.0
-        for i in range(n):
+        for _i in range(n):
             v += stepper.water_on_deck(t, y, max(y[y.shape[0] - max(ship.n_wells, 1)], 0.0), pos, rot, amp, m0,
                                        coef0, sea, ship, f, m_deck, dvols)
         return v
@@ -152,7 +152,7 @@ def term_split(arrays, states, reps=20):
     @njit
     def derivative_loop(n, t, y, sea, ship, work):
         out = np.empty(y.shape[0])
-        for i in range(n):
+        for _i in range(n):
             work.cache_key[0] = np.nan
             stepper.derivative(t, y, sea, ship, work, out)
         return out
@@ -249,7 +249,8 @@ def main() -> int:
     arrays, states = sample_states(model, sea, float(res.t_s[-1]), args.dt_s)
     split = term_split(arrays, states)
     load = os.getloadavg()
-    print(f"{args.vessel}, {model.hull.corners_body.shape[0]} hull panels, {len(model.wells)} well(s), {sea.n_components} wave components "
+    print(f"{args.vessel}, {model.hull.corners_body.shape[0]} hull panels, {len(model.wells)} well(s), "
+          f"{sea.n_components} wave components "
           f"(random in band, no repetition), RK4 dt {args.dt_s} s, {res.t_s[-1]:.0f} s simulated "
           f"({'capsized' if res.capsized else 'no capsize'}); load average {load[0]:.1f} {load[1]:.1f} {load[2]:.1f}")
     print(f"model build (incl. cached/solved Capytaine database): {build_s:.1f} s")

@@ -54,13 +54,12 @@ def main(argv=None) -> int:
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
 
-    from solvers.hull.panelling import MESH_DENSITIES, panel_wetted_hull
-    from solvers.hull.vessel import load_vessel
-    from solvers.squat import added_mass, run_squat_study
-
     import numba
     from threadpoolctl import threadpool_info, threadpool_limits
 
+    from solvers.hull.panelling import MESH_DENSITIES, panel_wetted_hull
+    from solvers.hull.vessel import load_vessel
+    from solvers.squat import added_mass, run_squat_study
     from solvers.squat.double_body import offset_threads
 
     canal = {"width_m": 600.0, "depth_m": 19.65}
@@ -100,7 +99,7 @@ def main(argv=None) -> int:
                "default_offsets_serial"]["sinkage_mm"],
            "one_thread_max_relative_sinkage_difference": max(
                abs(a - b) / abs(a) for a, b in zip(settings["default"]["sinkage_mm"],
-                                                   settings["one_thread"]["sinkage_mm"]))}
+                                                   settings["one_thread"]["sinkage_mm"], strict=False))}
     # the assembly shortcuts against the previous path, same mesh, same run
     from solvers.squat import DoubleBodySolver, RectangularCanal
 

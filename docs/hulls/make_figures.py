@@ -18,16 +18,16 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.collections import PolyCollection  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.collections import PolyCollection
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 from solvers.errors import InputError  # noqa: E402
-from solvers.hull.clip import clip_below  # noqa: E402
 from solvers.hull import catalogue_names, hydrostatics, load_vessel, panel_hull, panel_wetted_hull  # noqa: E402
+from solvers.hull.clip import clip_below  # noqa: E402
 from solvers.hull.panelling import MESH_DENSITIES  # noqa: E402
 
 OUT = Path(__file__).resolve().parent
@@ -114,7 +114,7 @@ def table(vessels) -> str:
     vals = [row_values(v) for v in vessels]
     for label, key, pkey, fmt in ROWS:
         cells = []
-        for v, d in zip(vessels, vals):
+        for v, d in zip(vessels, vals, strict=False):
             x = d.get(key)
             cells.append(fmt.format(x) if x is not None else "")
             pub = v.definition.get("published", {}).get(pkey) if pkey else None

@@ -62,7 +62,7 @@ def same_engine_model(a, b, cache_dir) -> bool:
     eq = np.array_equal
     return (eq(ma.hull.corners_body, mb.hull.corners_body) and ma.vanishing_stability_rad == mb.vanishing_stability_rad
             and all(eq(x.deck_corners_m, y.deck_corners_m) and eq(x._open_body, y._open_body)
-                    for x, y in zip(ma.wells, mb.wells)) and len(ma.wells) == len(mb.wells)
+                    for x, y in zip(ma.wells, mb.wells, strict=False)) and len(ma.wells) == len(mb.wells)
             and ma.mass.mass_kg == mb.mass.mass_kg)
 
 
@@ -89,8 +89,9 @@ def head_sea_growth(base, cache_dir, duration_s) -> None:
     r = got["r"]
     t, m = r.t_s, r.motions
     dt = float(t[1] - t[0])
+    fate = f"capsized at {rec['capsize_time_s']:.0f} s" if rec["capsized"] else "no capsize"
     say(f"Head-sea roll of `fishing-24` ({cell.table}, (Hs, Tz) (3, 6), 180 deg, realisation 0, "
-        f"{'capsized at %.0f s' % rec['capsize_time_s'] if rec['capsized'] else 'no capsize'}; a campaign of this "
+        f"{fate}; a campaign of this "
         "one cell, so its seed is not one of the table's): a long-crested head sea on a symmetric hull has no "
         "roll excitation of its own; the roll can only grow from a small asymmetry of the computed loads, and "
         "it does, at the roll period, while the ship heaves and pitches:")
@@ -125,7 +126,8 @@ def main() -> None:
         "campaign's 10 of 1000 s), the campaign's seeds, the same for every variant; each variant adds one thing to "
         "the one above. phi_max the largest roll over the records, zeta_eq the equivalent viscous roll damping "
         "ratio at the records' roll-rate rms (mean), water max the largest deck-water volume, capacity what the "
-        "well(s) hold at rest, cap/sf the records that capsized (roll past 90 deg) / failed stability (roll past 40 deg or the "
+        "well(s) hold at rest, cap/sf the records that capsized (roll past 90 deg) / failed stability "
+        "(roll past 40 deg or the "
         "vanishing angle of the vessel's GZ curve, whichever is smaller).")
     say()
     say("| cell | variant | capacity [m^3] | zeta_eq | phi_max [deg] | water max [m^3] | cap | sf |")

@@ -55,7 +55,8 @@ RECORDS = DATA / "seed-table1.records.jsonl"
 SCALING_JSON = DATA / "scaling.json"
 #: the service's figures (PNGs) of the saved run, referenced from campaign.md
 FIG_DIR = HERE / "campaign"
-FAIRWAY = [sys.executable, "-m", "app.cli"] if not Path("/work/venv/bin/fairway").is_file() else ["/work/venv/bin/fairway"]
+FAIRWAY = [sys.executable, "-m",
+           "app.cli"] if not Path("/work/venv/bin/fairway").is_file() else ["/work/venv/bin/fairway"]
 
 # the scaling subset: these cells of the seed campaign, four realisations each
 SCALING_CELLS = (("Baltic, KG 2.24 m", 3.0, 6.0, 0.0), ("Baltic, KG 2.24 m", 3.0, 6.0, 90.0),
@@ -335,7 +336,8 @@ def limits_section(run: dict) -> None:
     out("## 3. Limits: the largest Hs meeting every criterion")
     out()
     out("Criteria (Fairway's documented choices, docs/campaigns.md; the paper gives none): "
-        + ", ".join(f"{k} {v:g}" for k, v in crit.items() if v is not None and k.endswith(("_m", "_deg", "_m3", "limit")))
+        + ", ".join(f"{k} {v:g}" for k, v in crit.items() if v is not None and k.endswith(("_m", "_deg", "_m3",
+                                                                                           "limit")))
         + f"; exposure {crit['exposure_s']:g} s, risk {crit['risk']:g}.")
     out("Status: `bounded_above` = every grid point passes (the limit is at least the top Hs), `bounded_below` = "
         "the lowest point fails (the limit is below the grid), `interpolated` between a passing and a failing "
@@ -357,7 +359,8 @@ def limits_section(run: dict) -> None:
     out(f"Cells failing each criterion (of {len(run['cells'])}): "
         + ", ".join(f"{k} {n}" for k, n in verdicts.items()) + ". "
         f"Where `vm` limits, read the V_m column of section 2: {len(big)} least-squares V_m exceed what the well "
-        f"can hold (about {cap_m3:.0f} m^3 on even keel, the cells' `deck_capacity_m3`; here up to {big[-1] if big else 0} "
+        f"can hold (about {cap_m3:.0f} m^3 on even keel, the cells' `deck_capacity_m3`; here up "
+        f"to {big[-1] if big else 0} "
         "m^3), the tail of a fit with shape xi < 1 to few maxima, not a volume the model carries; the ML V_m "
         "beside it is steadier. `zr` fails in most cells because our Z_re is not the paper's quantity (same "
         "section, item 3).")
@@ -455,7 +458,7 @@ def scaling_section(records=None) -> None:
         out()
         campaign_time_paragraph(records)
     out()
-    pairs = list(zip(*(strip_cells(r["cells"]) for r in sc["runs"])))
+    pairs = list(zip(*(strip_cells(r["cells"]) for r in sc["runs"]), strict=False))
     same = all(json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True) for a, b in pairs)
     rel = max((abs(a[k] - b[k]) / abs(a[k]) for a, b in pairs for k in ("zr_extreme_m", "roll_extreme_deg", "vm_m3")
                if isinstance(a.get(k), float) and isinstance(b.get(k), float) and a[k]), default=0.0)
@@ -500,8 +503,9 @@ def service_figures_section(run: dict) -> None:
     """The figures ``GET /v1/seakeeping-campaigns/{id}/plots/table1.png?quantity=...`` and
     ``.../plots/polar.png`` (and the dashboard) show for this result, drawn by ``app.plots.seakeeping``
     as ``app.api.campaign_plots`` calls it, saved in ``campaign/`` (``FIG_DIR``)."""
-    from app.plots.seakeeping import polar_data, table1_data
     from seakeeping import service_figure_markdown  # docs/validation/seakeeping.py
+
+    from app.plots.seakeeping import polar_data, table1_data
 
     result, request = stored_result(run)
     out("## 5. The service's figures for this campaign")
@@ -783,7 +787,8 @@ def main(argv=None):
     ap.add_argument("--interleave", action="store_true",
                     help="with --run: realisations in interleaved_order first (own pool), then the CLI pools them")
     ap.add_argument("--work-dir", type=Path, default=None,
-                    help="run folder (default /tmp/fairway-CAMPAIGN-COMMIT: the campaign file's stem, the engine's commit)")
+                    help="run folder (default /tmp/fairway-CAMPAIGN-COMMIT: the campaign file's "
+                         "stem, the engine's commit)")
     ap.add_argument("--campaign", type=Path, default=CAMPAIGN_FILE, help="campaign file (development: a subset)")
     ap.add_argument("--data-dir", type=Path, help=f"saved runs (default {DATA.relative_to(ROOT)})")
     ap.add_argument("--md", type=Path, default=HERE / "campaign.md", help="report to write")

@@ -35,9 +35,9 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import numpy as np  # noqa: E402
-from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
@@ -200,7 +200,8 @@ def fig2(info, ts):
     ax = fig.subplots(4, 1, sharex=True)
     for a, (key, lab, col) in zip(ax, (("heave_m", "heave [m]", "tab:green"), ("pitch_deg", "pitch [deg]\n(bow down +)", "tab:purple"),
                                        ("roll_deg", "roll [deg]\n(stbd down +)", "tab:red"),
-                                       ("wave_elevation_m", "wave elevation\nat midship [m]", "tab:gray"))):
+                                       ("wave_elevation_m", "wave elevation\nat midship [m]", "tab:gray")),
+                                       strict=False):
         a.plot(ts["t_s"], ts[key], lw=0.5, color=col)
         a.set_ylabel(lab)
         mark_events(a, info)
@@ -223,8 +224,8 @@ DEFINITIONS = (("occurrences", "maxima of separate occurrences (engine, Table 1)
 def fig5(cases):
     fig = Figure(figsize=(11, 4 * len(cases)))
     axes = np.asarray(fig.subplots(len(cases), 2)).reshape(len(cases), 2)
-    for row, (info, _) in zip(axes, cases):
-        for ax, (key, label) in zip(row, DEFINITIONS):
+    for row, (info, _) in zip(axes, cases, strict=False):
+        for ax, (key, label) in zip(row, DEFINITIONS, strict=False):
             d = info["definitions"][key]
             x = np.asarray(d["maxima_m3"], float)
             if "ls_eta_m3" in d:
@@ -320,7 +321,8 @@ def case_section(cases):
         cap = f"at {s['capsize_time_s']:.0f} s" if s.get("capsized") else "no"
         sf = f"at {s['stability_failure_time_s']:.0f} s" if s.get("stability_failure") else "no"
         out(f"| {info['table']} ({info['hs_m']:g}, {info['tz_s']:g}) {info['heading_deg']:g} deg | "
-            f"{info['duration_s']:g} | {info['seed']} | {info['n_wave_components']} | {info['hs_record_m']:.2f} | {cap} | {sf} | "
+            f"{info['duration_s']:g} | {info['seed']} | {info['n_wave_components']} | "
+            f"{info['hs_record_m']:.2f} | {cap} | {sf} | "
             f"{fmt(s.get('zr_extreme_m'))} | {fmt(s.get('roll_extreme_deg'), 1)} | {fmt(s.get('vm_m3'), 1)} | "
             f"{s['n_water_events']} | {s['water_max_m3']:.1f} | {s['roll_max_abs_deg']:.1f} | "
             f"{info['realtime_factor']:.1f} | {info['engine_commit'].split(' ')[0]} |")
@@ -463,8 +465,8 @@ def service_figures_section(cases):
     out()
     for info, ts in cases:
         cell, maxima, history = stored_cell(info, ts)
-        for kind, make in (("time-history", lambda: time_history_data(history, cell)),
-                           ("weibull", lambda: weibull_data(cell, maxima))):
+        for kind, make in (("time-history", lambda history=history, cell=cell: time_history_data(history, cell)),
+                           ("weibull", lambda cell=cell, maxima=maxima: weibull_data(cell, maxima))):
             for line in service_figure_markdown(make, HERE / f"seakeeping.service-{info['name']}-{kind}.png",
                                                 f"{info['name']} (cell {info['cell_index']}), `{kind}`"):
                 out(line)
@@ -850,9 +852,11 @@ def arrangement_section():
         "nothing in the engine (checked: the same model); bilge keels raise the viscous damping from about 1.5 % to "
         "7-10 % of critical and take the Baltic beam-sea roll from 61 to 34 deg (no stability failure left there). "
         "But **the head-sea records still capsize**: 3 or 4 of the 4 in every arranged variant (North Sea "
-        "and Baltic), and all 4 fail stability, with the forecastle, with bilge keels and with 5 % damping: the head-sea capsizes do not come from green water over the bow "
+        "and Baltic), and all 4 fail stability, with the forecastle, with bilge keels and with 5 % damping: the "
+        "head-sea capsizes do not come from green water over the bow "
         "into an open well, nor from too little roll damping. The head-sea growth table above shows how they "
-        "start: the roll grows from a fraction of a degree (a long-crested head sea on a symmetric hull does not excite roll; the "
+        "start: the roll grows from a fraction of a degree (a long-crested head sea on a symmetric hull "
+        "does not excite roll; the "
         "seed can only be a small asymmetry of the computed loads) to tens of degrees within a few minutes, at about "
         "the natural roll period, while the ship heaves and pitches strongly: an instability of the upright "
         "motion, parametric roll through the non-linear Froude-Krylov restoring being the candidate, not a "

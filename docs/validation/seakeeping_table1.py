@@ -366,7 +366,7 @@ def capsize_count_markdown(paper: list[PaperTable], runs: list[tuple], goal_rati
         n = capsize_counts(paper, matrices, records)
         total = n["paper"] + n["paper_inferred"]
 
-        def judged(k):
+        def judged(k, total=total):
             if k is None:
                 return "-"
             ok = within_ratio(k, total, goal_ratio)
@@ -527,7 +527,7 @@ def pattern_markdown(paper_rows: list[dict], fairway_rows: list[dict]) -> list[s
         return "-" if p is None else ("yes" if p else "**no**")
 
     lines = ["| finding | paper | Fairway |", "|---|---|---|"]
-    for a, b in zip(paper_rows, fairway_rows):
+    for a, b in zip(paper_rows, fairway_rows, strict=False):
         lines.append(f"| {a['check']} | {mark(a['passed'])} ({a['detail']}) | {mark(b['passed'])} ({b['detail']}) |")
     return lines
 

@@ -98,7 +98,8 @@ def git_revision() -> str:
     try:
         rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True,
                              timeout=10).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--", "solvers/squat", "solvers/hull"], cwd=ROOT, capture_output=True,
+        dirty = subprocess.run(["git", "status", "--porcelain", "--", "solvers/squat", "solvers/hull"], cwd=ROOT,
+                               capture_output=True,
                                text=True, timeout=10).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         return "unknown"
@@ -128,7 +129,7 @@ def table2(res: dict[float, dict]) -> str:
         lines.append(f"| {label} | paper | " + " | ".join(fmt(v) for v in vals) + " |")
         lines.append("| | Fairway | " + " | ".join(fmt(v) for v in ours) + " |")
         small = 0.01 * max(abs(v) for v in vals)  # ratios to a near-zero entry say nothing
-        ratio = [fmt(o / p, 3) if abs(p) > small else "-" for o, p in zip(ours, vals)]
+        ratio = [fmt(o / p, 3) if abs(p) > small else "-" for o, p in zip(ours, vals, strict=False)]
         lines.append("| | Fairway/paper | " + " | ".join(ratio) + " |")
     return "\n".join(lines)
 
@@ -139,7 +140,7 @@ def ratio_summary(res: dict[float, dict]) -> str:
     out = []
     for key, (vals, unit, label) in PAPER.items():
         small = 0.01 * max(abs(v) for v in vals)
-        r = [float(res[y][key]) / unit / p for y, p in zip(PAPER_OFFSETS_M, vals) if abs(p) > small]
+        r = [float(res[y][key]) / unit / p for y, p in zip(PAPER_OFFSETS_M, vals, strict=False) if abs(p) > small]
         out.append(f"- {label.split(' [')[0]}: {min(r):.3f} to {max(r):.3f}")
     return "\n".join(out)
 
@@ -153,7 +154,8 @@ def empirical_table(res: dict[float, dict], speed_m_s: float) -> str:
     k = speed_m_s**2 * float(shallow_factor(speed_m_s))
     fair = {"midship": float(fw["sinkage_m"]) * k, "bow": float(fw["sinkage_fore_m"]) * k,
             "stern": float(fw["sinkage_aft_m"]) * k}
-    lines = ["| formula | water | acts at | squat [mm] | Fairway y=0 at same place [mm] | ratio | inside ranges | broken ranges |",
+    lines = ["| formula | water | acts at | squat [mm] | Fairway y=0 at same place [mm] | ratio | "
+             "inside ranges | broken ranges |",
              "|---|---|---|---|---|---|---|---|"]
     for water, extra in (("canal 600 m (C)", {"channel_width_m": CANAL["width_m"]}), ("open, h = 19.65 m (U)", {})):
         case = SquatCase(speed_m_s=speed_m_s, depth_m=CANAL["depth_m"], **SHIP, **extra)
@@ -321,8 +323,13 @@ def service_figures(study: dict, offsets_m, mesh: str) -> list[tuple[str, str]]:
     """[(caption, path)] of the service's figures of ``study``, drawn by ``app.plots`` and saved as the
     API's PNG (``app.plots.figure.render``) in FIG_DIR."""
     from app.plots.figure import draw, render
-    from app.plots.squat import (allowable_speed_figure, pressure_data, side_force_figure, sinkage_offset_figure,
-                                 sinkage_speed_figure)
+    from app.plots.squat import (
+        allowable_speed_figure,
+        pressure_data,
+        side_force_figure,
+        sinkage_offset_figure,
+        sinkage_speed_figure,
+    )
 
     request, result, panels, cps = stored_study(study, offsets_m, mesh)
     u = SPEED_FOR_OFFSET_FIGS_M_S
@@ -373,7 +380,8 @@ def main(argv=None) -> int:
                          "fig11_sinkage_midship_shallow.png", tuck_line=True),
         12: fig_vs_speed(res, "sinkage_max_m", False, "Fig. 12: deepest frame-box corner vs velocity, linear",
                          "fig12_sinkage_framebox_linear.png"),
-        13: fig_vs_speed(res, "sinkage_max_m", True, "Fig. 13: deepest frame-box corner vs velocity, shallow-water factor",
+        13: fig_vs_speed(res, "sinkage_max_m", True, "Fig. 13: deepest frame-box corner vs "
+                                                     "velocity, shallow-water factor",
                          "fig13_sinkage_framebox_shallow.png"),
         14: fig_vs_offset(res, "sinkage_m", 1.0, "sinkage amidships [m] (down)",
                           f"Fig. 14: sinkage amidships vs offset at {SPEED_FOR_OFFSET_FIGS_M_S:g} m/s",
@@ -479,7 +487,8 @@ here; the redrawn figures above carry them.
 """ + "\n".join(
         f"| {y:g} | {float(r['F2_N']) / 1e3:.2f} | {float(r['F3_N']) / 1e6:.4f} | {float(r['F4_Nm']) / 1e6:.4f} | "
         f"{float(r['F5_Nm']) / 1e6:.3f} | {float(r['F6_Nm']) / 1e6:.3f} | {float(r['sinkage_m']) * 1e3:.3f} | "
-        f"{float(r['trim_rad']) * 1e6:.3f} | {float(r['heel_rad']) * 1e6:.3f} | {float(r['sinkage_max_m']) * 1e3:.3f} | "
+        f"{float(r['trim_rad']) * 1e6:.3f} | {float(r['heel_rad']) * 1e6:.3f} | "
+        f"{float(r['sinkage_max_m']) * 1e3:.3f} | "
         f"{float(r['keel_clearance_m']):.4f} |"
         for y, r in sorted(res.items())
     ) + "\n"

@@ -69,7 +69,8 @@ def rao_limits():
     v = load_vessel("mega-jumbo")
     ship = panel_wetted_hull(v.hull.mesh, 17.0, n_panels=300)
     for name, mesh, L, B, gm, omegas in (("box barge 100 x 20 x 5 m", box, 100.0, 20.0, 2.0, [0.05, 0.1, 0.2, 0.4]),
-                                         ("mega-jumbo, 300 panels", ship, v.lpp_m, v.beam_m, 5.0, [0.05, 0.1, 0.2, 0.3])):
+                                         ("mega-jumbo, 300 panels", ship, v.lpp_m, v.beam_m, 5.0, [0.05, 0.1, 0.2,
+                                                                                                   0.3])):
         body = rigid_body(mesh, gm, 1025.0, L, B)
         om = np.array(omegas)
         c = hydro_coefficients(mesh, math.inf, om, heads, body.cog_m, 1025.0)
@@ -95,7 +96,6 @@ def rao_limits():
 
 def squat_interpolation(quick: bool):
     """PCHIP through the lattice against direct solves at the mid-levels."""
-    from dataclasses import replace
 
     from solvers.hull.vessel import load_vessel
     from solvers.transit.definition import SquatOptions
@@ -121,7 +121,7 @@ def squat_interpolation(quick: bool):
             err = {k: 0.0 for k in ("sinkage_m", "trim_rad", "heel_rad")}
             for z in mids:
                 s, t, ph = ls.at(np.array([z]))
-                for k, val in zip(err, (s[0], t[0], ph[0])):
+                for k, val in zip(err, (s[0], t[0], ph[0]), strict=False):
                     err[k] = max(err[k], abs(val - res[z][k]))
             smax = max(res[z]["sinkage_m"] for z in mids)
             rows.append((name, step, len(lv), len(mids), err["sinkage_m"], err["sinkage_m"] / smax,
@@ -134,7 +134,14 @@ def motion_interpolation():
     from solvers.hull.panelling import panel_wetted_hull
     from solvers.hull.vessel import load_vessel
     from solvers.transit.definition import HydroOptions
-    from solvers.transit.hydro import heading_weights, hydro_coefficients, keel_transfer, motion_rao, response_moments, rigid_body
+    from solvers.transit.hydro import (
+        heading_weights,
+        hydro_coefficients,
+        keel_transfer,
+        motion_rao,
+        response_moments,
+        rigid_body,
+    )
     from solvers.transit.plan import _omega_grid
     from solvers.waves import JonswapSpectrum
 
@@ -179,7 +186,8 @@ def main(argv=None) -> int:
              "amplitudes per line; each record cut into transits of 600 s; up-crossings of the clearance c "
              "counted in the samples (at 0.125 s = Tz / 77: an excursion above c ~ 4 sigma lasts Tz / (u sqrt(2 pi)) ~ 0.9 s on average, and sampling at 0.5 s missed enough of them to count ~14 % low). The formula is not used to draw or count. Intervals: +-3.5 standard errors "
              "(mean count: the transits' own scatter; probability: binomial at the Rice value).\n")
-    L.append("| target p | c / sigma | transits | N Rice | N Monte Carlo (+-3.5 se) | p Rice | p Monte Carlo (+-3.5 se) | within |")
+    L.append("| target p | c / sigma | transits | N Rice | N Monte Carlo (+-3.5 se) | p Rice | p Monte "
+             "Carlo (+-3.5 se) | within |")
     L.append("|---|---|---|---|---|---|---|---|")
     for p, cs, n, nr, nm, se, pr, pm, sep in rice:
         ok = abs(nm - nr) <= 3.5 * se and abs(pm - pr) <= 3.5 * sep
@@ -210,14 +218,16 @@ def main(argv=None) -> int:
     L.append("Squat of the seed ship (double body, coarse mesh, T 17 m, GM 5 m) solved on tide lattices of 0.5 m and "
              "1 m (0..4 m above chart datum) and interpolated by PCHIP, against direct solves at the levels of a "
              "0.25 m lattice between them (largest error over those levels):\n")
-    L.append("| case | lattice [m] | levels solved | levels checked | sinkage error [mm] | relative | trim error [urad] | heel error [urad] |")
+    L.append("| case | lattice [m] | levels solved | levels checked | sinkage error [mm] | relative | trim error "
+             "[urad] | heel error [urad] |")
     L.append("|---|---|---|---|---|---|---|---|")
     for name, step, n, nm, es, rel, et, eh in sq:
         L.append(f"| {name} | {step:g} | {n} | {nm} | {1e3 * es:.3f} | {rel:.1e} | {1e6 * et:.3f} | {1e6 * eh:.3f} |")
     L.append("\nKeel motion of the seed ship (300 panels, 12 frequencies, JONSWAP Hs 2.5 m, Tp 13 s, 165 deg, "
              "cos-2s s = 10, 6 m/s): standard deviation per keel point at h/T = 1.2 and 1.35, the value "
              "interpolated linearly in T/h at 1.275, and a direct solve there:\n")
-    L.append("| keel point | sigma at 1.2 [m] | sigma at 1.35 [m] | interpolated at 1.275 [m] | solved at 1.275 [m] | relative error |")
+    L.append("| keel point | sigma at 1.2 [m] | sigma at 1.35 [m] | interpolated at 1.275 [m] | solved at "
+             "1.275 [m] | relative error |")
     L.append("|---|---|---|---|---|---|")
     for k, nm in enumerate(("bow", "stern", "bilge port (x = -60 m)", "bilge starboard (x = -60 m)")):
         L.append(f"| {nm} | {sig[1.2][k]:.4f} | {sig[1.35][k]:.4f} | {sig_i[k]:.4f} | {sig[1.275][k]:.4f} | "

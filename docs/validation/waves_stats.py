@@ -20,19 +20,25 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from scipy import stats  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from scipy import stats
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1]))
 
-from solvers.stats import (clopper_pearson, count_upcrossings, fit_weibull_least_squares,  # noqa: E402
-                           fit_weibull_ml, mttf_exponential, ochi_extreme, ochi_extreme_interval)
-from solvers.waves import (ITTCSpectrum, JonswapSpectrum, hs_estimate_std_m, realise,  # noqa: E402
-                           record_maximum_m, wavenumber_rad_m)
-from solvers.waves.realisation import DEFAULT_COMPONENTS, band_resolved_components  # noqa: E402
 from solvers.constants import G_M_S2  # noqa: E402
+from solvers.stats import (  # noqa: E402
+    clopper_pearson,
+    count_upcrossings,
+    fit_weibull_least_squares,
+    fit_weibull_ml,
+    mttf_exponential,
+    ochi_extreme,
+    ochi_extreme_interval,
+)
+from solvers.waves import ITTCSpectrum, JonswapSpectrum, hs_estimate_std_m, realise, record_maximum_m, wavenumber_rad_m  # noqa: E402
+from solvers.waves.realisation import DEFAULT_COMPONENTS, band_resolved_components  # noqa: E402
 
 SEA = ITTCSpectrum(5.0, 7.0)
 OUT = []
@@ -167,8 +173,8 @@ def section_ochi(k):
     eps_grid = np.array([0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7])
     emp, emp_p, lo, hi = [], [], [], []
     for eps in eps_grid:
-        ye = np.array([ochi_extreme(v, t3 / p, t3, t3, eps) for v, p in zip(m0, tz)])
-        yp = np.array([ochi_extreme(v, n, 1000.0, t3, eps) for v, n in zip(m0_paper, n_paper)])
+        ye = np.array([ochi_extreme(v, t3 / p, t3, t3, eps) for v, p in zip(m0, tz, strict=False)])
+        yp = np.array([ochi_extreme(v, n, 1000.0, t3, eps) for v, n in zip(m0_paper, n_paper, strict=False)])
         a = int(np.sum(maxima > ye))
         b = int(np.sum(maxima > yp))
         ca, cb = clopper_pearson(a, k), clopper_pearson(b, k)

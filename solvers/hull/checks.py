@@ -13,8 +13,11 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 
 from ..errors import InputError
+from .clip import chain_ids
 from .mesh import Mesh
 
 #: Vertices closer than this fraction of the bounding-box diagonal are one vertex.
@@ -138,9 +141,6 @@ def edge_stats(mesh: Mesh) -> dict:
 
 def face_components(mesh: Mesh) -> np.ndarray:
     """Connected piece index of every face (faces sharing an edge are connected)."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
     f = mesh.faces
     nf, nv = len(f), len(mesh.vertices)
     a, b = f.ravel(), np.roll(f, -1, axis=1).ravel()
@@ -161,9 +161,6 @@ def orient_consistently(mesh: Mesh, field: str = "hull.mesh") -> tuple[Mesh, int
     facet. Returns (mesh, number of facets flipped); a non-orientable surface
     raises InputError. The outward/inward choice is made afterwards from the
     enclosed volume (:func:`clean_mesh`)."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
     f = mesh.faces
     nf, nv = len(f), len(mesh.vertices)
     a = f
@@ -242,13 +239,12 @@ def close_top(mesh: Mesh, field: str = "hull.mesh") -> tuple[Mesh, int]:
     real = a != b
     a, b = a[real], b[real]
     n = len(mesh.vertices)
-    directed = set(zip(a.tolist(), b.tolist()))
+    directed = set(zip(a.tolist(), b.tolist(), strict=True))
     # boundary edges are those whose reverse is absent; the lid runs them reversed
     nxt = {}
-    for u, w in zip(a.tolist(), b.tolist()):
+    for u, w in zip(a.tolist(), b.tolist(), strict=True):
         if (w, u) not in directed:
             nxt[w] = u
-    from .clip import chain_ids
     loops = chain_ids(np.array(list(nxt.items()), dtype=np.int64))
     verts = [mesh.vertices]
     faces = [mesh.faces]
@@ -261,7 +257,8 @@ def close_top(mesh: Mesh, field: str = "hull.mesh") -> tuple[Mesh, int]:
         q = np.roll(p, -1, axis=0)
         cross = (p[:, 0] - c[0]) * (q[:, 1] - c[1]) - (p[:, 1] - c[1]) * (q[:, 0] - c[0])
         if np.any(cross < -1e-12 * np.abs(cross).max()):
-            raise InputError(field, f"{mesh.name}: the opening at the top (z = {c[2]:.4g} m) is not star-shaped about its "
+            raise InputError(field, f"{mesh.name}: the opening at the top (z = {c[2]:.4g} m) is "
+                                    "not star-shaped about its "
                                     "centroid; close the mesh before importing it")
         verts.append(c[None, :])
         ci = n_new
@@ -311,7 +308,8 @@ def clean_mesh(mesh: Mesh, report: MeshReport | None = None, *, mirror_half: boo
         raise InputError(field, f"{mesh.name}: no valid facets left after removing degenerate ones")
     check_mesh(m, r)
     if r.n_nonmanifold_edges:
-        raise InputError(field, f"{mesh.name}: {r.n_nonmanifold_edges} edges shared by more than two facets (non-manifold surface)")
+        raise InputError(field, f"{mesh.name}: {r.n_nonmanifold_edges} edges shared by more than two "
+                                "facets (non-manifold surface)")
     if not r.consistent_orientation:
         m, n_flip = orient_consistently(m, field)
         r.say(f"{n_flip} facets were oriented against their neighbours: flipped to agree")
@@ -323,7 +321,8 @@ def clean_mesh(mesh: Mesh, report: MeshReport | None = None, *, mirror_half: boo
         p = m.vertices[oe[0]].mean(axis=0)
         raise InputError(field, (f"{mesh.name}: mesh is open: {len(oe)} boundary edges not on the centre plane y = 0 "
                                  f"nor on the top plane (first near x={p[0]:.4g}, y={p[1]:.4g}, z={p[2]:.4g}); "
-                                 "a hull must be closed, or open only at y = 0 (a half) or at its top (a wetted surface)"))
+                                 "a hull must be closed, or open only at y = 0 (a half) or at "
+                                 "its top (a wetted surface)"))
     piece = face_components(m)
     n_pieces = int(piece.max()) + 1
     if n_pieces == 1:
@@ -382,13 +381,15 @@ def check_units(mesh: Mesh, expected_length_m: float | None, report: MeshReport 
             for name, f in (("mm", 1000.0), ("cm", 100.0), ("in", 39.37), ("ft", 3.281)):
                 if abs(np.log(ratio / f)) < 0.4:
                     hint = f"; the file is probably in {name} (set units: {name!r})"
-            for name, f in (("mm", 1e-3),):
+            for _unit, f in (("mm", 1e-3),):
                 if abs(np.log(ratio / f)) < 0.4:
                     hint = "; the file is probably 1000x too small (in km?) or the scale is wrong"
-            raise InputError(field, f"{mesh.name}: hull length {length:.6g} m is {ratio:.4g} x the stated lpp {expected_length_m:g} m{hint}")
+            raise InputError(field, f"{mesh.name}: hull length {length:.6g} m is {ratio:.4g} x the stated lpp "
+                                    f"{expected_length_m:g} m{hint}")
     else:
         lo, hi = PLAUSIBLE_LENGTH_M
         if not lo <= length <= hi:
-            raise InputError(field, f"{mesh.name}: hull length {length:.6g} m is outside the plausible {lo:g}-{hi:g} m; wrong units or scale?")
+            raise InputError(field, f"{mesh.name}: hull length {length:.6g} m is outside the plausible "
+                                    f"{lo:g}-{hi:g} m; wrong units or scale?")
     if report is not None:
         report.extent_m = [float(x) for x in np.ptp(mesh.vertices, axis=0)]

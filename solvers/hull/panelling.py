@@ -55,7 +55,8 @@ CORNER_ANGLE_RAD: float = math.radians(35.0)
 CLOSURE_TOL: float = 3e-4
 
 
-def resolve_density(panel_size_m: float | None, n_panels: int | None, density: str | None = None) -> tuple[float | None, int | None]:
+def resolve_density(panel_size_m: float | None, n_panels: int | None,
+                    density: str | None = None) -> tuple[float | None, int | None]:
     if density is not None:
         if density not in MESH_DENSITIES:
             raise InputError("mesh", f"unknown mesh density {density!r}; known: {', '.join(MESH_DENSITIES)}")
@@ -121,7 +122,8 @@ def panel_wetted_hull(hull_mesh: Mesh, draft_m: float, panel_size_m: float | Non
     out = _finish(out, symmetric_half, f"{hull_mesh.name} wetted T={draft_m:g} m")
     awash = _deck_awash_x(hull_mesh.vertices, wm.vertices)
     if awash is not None:
-        out.meta["warnings"].append(f"the deck is awash: the hull's highest points are under water from x = {awash[0]:.4g} "
+        out.meta["warnings"].append("the deck is awash: the hull's highest points are under "
+                                    f"water from x = {awash[0]:.4g} "
                                     f"to {awash[1]:.4g} m (water frame); the panels include the deck there (a hull "
                                     "cut at its waterline has no freeboard to trim or sink into)")
     closure = wetted_closure(out)
@@ -345,7 +347,8 @@ def _structured(body: Mesh, size: float | None, count: int | None, what: str,
     else:
         est = int(2 * area_half / size**2)
     if est > MAX_PANELS:
-        raise LimitError("panel_size_m", f"about {est} panels for panel size {size:.4g} m, more than the limit {MAX_PANELS}")
+        raise LimitError("panel_size_m", f"about {est} panels for panel size {size:.4g} m, more "
+                                         f"than the limit {MAX_PANELS}")
     # stations, refined towards the ends (spacing halves there)
     s = np.linspace(0.0, 1.0, nx + 1)
     xs = xmin + length * (s - 0.5 * np.sin(2 * np.pi * s) / (2 * np.pi))
@@ -383,7 +386,8 @@ def _structured(body: Mesh, size: float | None, count: int | None, what: str,
     if count is None:
         ns = max(2, int(math.ceil(max(girths) / size)))
         if 2 * nx * ns > MAX_PANELS:
-            raise LimitError("panel_size_m", f"{2 * nx * ns} panels for panel size {size:.4g} m, more than the limit {MAX_PANELS}")
+            raise LimitError("panel_size_m", f"{2 * nx * ns} panels for panel size {size:.4g} m, more "
+                                             f"than the limit {MAX_PANELS}")
     pts = _resample_all(curves, ns, xs)  # (nx+1, ns+1, 3)
     pts[:, :, 0] = (xs[:, None] - cz * pts[:, :, 2]) / cx  # points on their station planes
     idx = np.arange(pts.shape[0] * pts.shape[1]).reshape(pts.shape[:2])
@@ -731,7 +735,7 @@ def _follow_ends(pts, kept, cstart, order, tol):
 
 def _resample_all(curves, ns: int, xs: np.ndarray) -> np.ndarray:
     """:func:`_resample` of every station's curve: (n_stations, ns + 1, 3)."""
-    return np.array([_resample(c, ns, xi) for c, xi in zip(curves, xs)])
+    return np.array([_resample(c, ns, xi) for c, xi in zip(curves, xs, strict=True)])
 
 
 def _resample(curve, ns: int, xi: float) -> np.ndarray:

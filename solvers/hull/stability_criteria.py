@@ -39,6 +39,7 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 
 from ..errors import InputError
+from .stability import gz_curve
 
 DEG = math.pi / 180.0
 
@@ -116,7 +117,8 @@ def _curve_arrays(gz_curve):
         try:
             heel, gz = gz_curve
         except (TypeError, ValueError):
-            raise InputError("gz_curve", "must be a GZ curve (heel_rad, gz_m) or an object with those attributes") from None
+            raise InputError("gz_curve",
+                             "must be a GZ curve (heel_rad, gz_m) or an object with those attributes") from None
     try:
         heel = np.asarray(heel, dtype=float).ravel()
         gz = np.asarray(gz, dtype=float).ravel()
@@ -197,7 +199,8 @@ def is_code_2008_fishing(gz_curve, gm_m: float | None = None, downflooding_rad: 
     phi40 = min(40.0 * DEG, phi_f)
     need = max(phi40, 30.0 * DEG)
     if heel[-1] < need - 1e-9:
-        raise InputError("gz_curve.heel_rad", f"must reach at least {math.degrees(need):.1f} deg, reaches {math.degrees(heel[-1]):.1f} deg")
+        raise InputError("gz_curve.heel_rad", f"must reach at least {math.degrees(need):.1f} deg, reaches "
+                                              f"{math.degrees(heel[-1]):.1f} deg")
 
     f = PchipInterpolator(heel, gz)
     a30 = float(f.integrate(0.0, 30.0 * DEG))
@@ -228,8 +231,6 @@ def limiting_kg_m(mesh, draft_m: float, kg_lo_m: float, kg_hi_m: float, heel_rad
     (:func:`solvers.hull.stability.gz_curve`, 0-90 deg in 2.5 deg steps by
     default). Returns ``(kg_m, name of the criterion that limits it)``.
     Cost: about log2((hi - lo)/tol) GZ curves (10 for 1 m at 1 mm)."""
-    from .stability import gz_curve
-
     lo, hi = float(kg_lo_m), float(kg_hi_m)
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
         raise InputError("kg_hi_m", f"must be finite and above kg_lo_m, got {kg_lo_m!r}, {kg_hi_m!r}")
@@ -238,7 +239,8 @@ def limiting_kg_m(mesh, draft_m: float, kg_lo_m: float, kg_hi_m: float, heel_rad
     phi = np.radians(np.arange(0.0, 90.0 + 1e-9, 2.5)) if heel_rad is None else np.asarray(heel_rad, float)
 
     def report(kg):
-        return criteria(gz_curve(mesh, kg, phi, draft_m=draft_m, free_trim=free_trim), downflooding_rad=downflooding_rad)
+        return criteria(gz_curve(mesh, kg, phi, draft_m=draft_m, free_trim=free_trim),
+                        downflooding_rad=downflooding_rad)
 
     if not report(lo).passed:
         raise InputError("kg_lo_m", f"the criteria are not met at KG {lo:g} m: no limiting KG in the bracket")

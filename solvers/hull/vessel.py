@@ -21,12 +21,14 @@ from pathlib import Path
 
 import numpy as np
 
-from ..jsonfile import read_json_object
 from ..errors import InputError, require_finite, require_positive_finite
+from ..jsonfile import read_json_object
 from ..validate import known_keys
+from .arrangement import deck_edge_from_mesh, parse_arrangement
 from .checks import MeshReport
 from .formats import UNITS_TO_M, read_mesh
 from .geometry import HullGeometry
+from .hydrostatics import hydrostatics
 from .mesh import Mesh
 
 CATALOGUE_DIR = Path(__file__).resolve().parent / "catalogue"
@@ -81,7 +83,6 @@ class Vessel:
     _upright: tuple | None = field(default=None, repr=False, compare=False)
 
     def hydrostatics(self, draft_m: float | None = None, kg_m: float | None = None, **kw):
-        from .hydrostatics import hydrostatics
         return hydrostatics(self.hull.mesh, self.draft_m if draft_m is None else draft_m,
                             kg_m=self.kg_m if kg_m is None else kg_m, **kw)
 
@@ -95,7 +96,6 @@ class Vessel:
         """Hydrostatics upright, even keel, at ``draft_m``, without KG (a
         copy each call). Computed once per hull mesh object and draught:
         :func:`load_vessel` already needs them for KM when GM or KG is given."""
-        from .hydrostatics import hydrostatics
         c = self._upright
         if c is None or c[0] is not self.hull.mesh or c[1] != self.draft_m:
             c = (self.hull.mesh, self.draft_m, hydrostatics(self.hull.mesh, self.draft_m))
@@ -125,7 +125,8 @@ def _read_definition(source) -> tuple[dict, Path | None]:
     if not looks_like_file:
         cat = CATALOGUE_DIR / f"{s}.json"
         if not cat.is_file():
-            raise InputError("vessel", f"unknown vessel {s!r}: neither a file nor a catalogue name ({', '.join(catalogue_names())})")
+            raise InputError("vessel", f"unknown vessel {s!r}: neither a file nor a catalogue name "
+                                       f"({', '.join(catalogue_names())})")
         p = cat
     d = read_json_object(p, "vessel", MAX_DEFINITION_BYTES, "vessel")
     return d, p.resolve().parent
@@ -229,7 +230,7 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
             raise InputError(key, "must be an object of published values")
     roll_damping = None
     if "roll_damping" in d:
-        from ..seakeeping.roll_damping import parse_roll_damping
+        from ..seakeeping.roll_damping import parse_roll_damping  # noqa: PLC0415 import cycle: solvers.seakeeping imports hull.vessel
         roll_damping = parse_roll_damping(d["roll_damping"])
     hull_def = d.get("hull")
     if not isinstance(hull_def, dict):
@@ -243,7 +244,7 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
         for k, v in (("lpp_m", lpp), ("beam_m", beam), ("draft_m", draft), ("depth_m", depth)):
             if v is not None and k not in params:
                 params[k] = v
-        from .parametric import build_parametric
+        from .parametric import build_parametric  # noqa: PLC0415 the parametric hull builders load scipy.optimize (0.1 s on every `import solvers.hull`); only a parametric vessel needs them
         hull_key = ("parametric", _definition_key(hull_def["parametric"], params))
         hull = _built(hull_key, lambda: build_parametric(hull_def["parametric"], params))
         beam = beam or hull.beam_m
@@ -283,7 +284,6 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
         raise InputError("hull", "must have either 'mesh' (a file) or 'parametric' (a hull family)")
     arrangement = None
     if "arrangement" in d:
-        from .arrangement import parse_arrangement
         given = [k for k in BULWARK_HULL_KEYS if k in hull_def]
         if given:
             raise InputError(f"hull.{given[0]}", "with an arrangement the bulwark and freeing ports are given per well "
@@ -292,9 +292,9 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
                              lambda: parse_arrangement(d["arrangement"], hull, draft, lpp))
         edge = hull.deck_edge_m
         if edge is None:
-            from .arrangement import deck_edge_from_mesh
             edge = deck_edge_from_mesh(hull.mesh, draft)
-        meta = {k: v for k, v in hull.meta.items() if k not in ("freeing_ports", "well")}  # the hull's own bulwark: replaced
+        # the hull's own bulwark: replaced
+        meta = {k: v for k, v in hull.meta.items() if k not in ("freeing_ports", "well")}
         hull = replace(hull, bulwark=None, freeing_ports=[], deck_edge_m=edge, meta=meta)
     if draft > depth * (1 + 1e-9):
         raise InputError("draft_m", f"draft {draft:g} m must not exceed the depth {depth:g} m")
@@ -315,7 +315,6 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
     gm = None
     upright = None
     if kg is not None or gm_given is not None:
-        from .hydrostatics import hydrostatics
         upright = (hull.mesh, draft, hydrostatics(hull.mesh, draft))
         km = upright[2].km_m
         if kg is not None:
@@ -324,7 +323,8 @@ def load_vessel(source, hull_data_dir=None) -> Vessel:
             gm = gm_given
             kg = km - gm
             if kg <= 0:
-                raise InputError("gm_m", f"gm_m {gm:g} m puts G {kg:.4g} m from the keel (KM at draft {draft:g} m is {km:.4g} m): "
+                raise InputError("gm_m", f"gm_m {gm:g} m puts G {kg:.4g} m from the keel (KM at draft "
+                                         f"{draft:g} m is {km:.4g} m): "
                                          "below the keel; is gm_m at the hull's scale?")
     return Vessel(name=name, lpp_m=lpp, beam_m=float(beam), draft_m=draft, depth_m=float(depth), kg_m=kg, gm_m=gm,
                   hull=hull, definition=dict(d), mesh_report=report,

@@ -46,8 +46,16 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from .froude_krylov import (FKHull, FKSea, FKWork, RowCache, _elevation_expansion, _elevation_from_row,
-                            _fk_kernel_expansion)
+from .froude_krylov import (
+    FKHull,
+    FKSea,
+    FKWork,
+    RowCache,
+    _elevation_expansion,
+    _elevation_from_row,
+    _fk_kernel_expansion,
+    row_cache,
+)
 from .water_on_deck import _deck_rate_and_loads, _place
 
 STATUS_RUNNING, STATUS_CAPSIZED, STATUS_DIVERGED = 0, 1, 2
@@ -162,7 +170,8 @@ def ship_arrays(model, mass_fixed, weight_z: float) -> ShipArrays:
     if wells:
         d = wells[0]
         cat = np.concatenate
-        deck = (True, c(cat([w._centers for w in wells]), dtype=float), c(cat([w._area_vec for w in wells]), dtype=float),
+        deck = (True, c(cat([w._centers for w in wells]), dtype=float),
+                c(cat([w._area_vec for w in wells]), dtype=float),
                 c(cat([w._open_body for w in wells]), dtype=float), c(cat([w._open_w for w in wells]), dtype=float),
                 c(cat([w._open_h for w in wells]), dtype=float), c(cat([w._open_cd for w in wells]), dtype=float),
                 c(cat([w._open_nr for w in wells]), dtype=np.bool_), len(d.bulwark_top), float(d.rho_kg_m3),
@@ -179,7 +188,8 @@ def ship_arrays(model, mass_fixed, weight_z: float) -> ShipArrays:
     side = model.deck_side_points_body_m
     hull = model.hull
     return ShipArrays(
-        hull.corners_body, hull.is_triangle, hull.centre_body, hull.radius_m, hull.wet_table, float(hull.rho), float(hull.g), float(weight_z),
+        hull.corners_body, hull.is_triangle, hull.centre_body, hull.radius_m, hull.wet_table, float(hull.rho),
+        float(hull.g), float(weight_z),
         c(mass_fixed, dtype=float), c(model.mass.inertia_kg_m2, dtype=float),
         float(model.roll_damping_linear_n_m_s), float(model.roll_damping_quadratic_n_m_s2),
         float(model._k_yaw), float(model._c_yaw), c(model._k_track, dtype=float), c(model._c_track, dtype=float),
@@ -191,8 +201,6 @@ def ship_arrays(model, mass_fixed, weight_z: float) -> ShipArrays:
 
 def work_arrays(model, waves) -> WorkArrays:
     """Work arrays of one run; a fresh row-0 cache (its key NaN)."""
-    from .froude_krylov import row_cache
-
     n = model.hull.corners_body.shape[0]
     span = float(np.max(np.linalg.norm(model.hull.centre_body, axis=1))) if n else 0.0
     return WorkArrays(np.empty((n, 4, 3)), np.empty((n, 2, 10)), np.zeros(n), np.zeros(n), np.zeros(3), np.zeros(3),
@@ -490,9 +498,12 @@ def _record(k, t, y, sea, ship, has_sea, t_out, mot, zeta, vol, rel, m0, coef0, 
         py = np.empty(2)
         pz = np.empty(2)
         for j in range(2):
-            px[j] = ship.side_body[j, 0] * rot[0, 0] + ship.side_body[j, 1] * rot[0, 1] + ship.side_body[j, 2] * rot[0, 2] + y[0]
-            py[j] = ship.side_body[j, 0] * rot[1, 0] + ship.side_body[j, 1] * rot[1, 1] + ship.side_body[j, 2] * rot[1, 2] + y[1]
-            pz[j] = ship.side_body[j, 0] * rot[2, 0] + ship.side_body[j, 1] * rot[2, 1] + ship.side_body[j, 2] * rot[2, 2] + y[2]
+            px[j] = (ship.side_body[j, 0] * rot[0, 0] + ship.side_body[j, 1] * rot[0, 1]
+                     + ship.side_body[j, 2] * rot[0, 2] + y[0])
+            py[j] = (ship.side_body[j, 0] * rot[1, 0] + ship.side_body[j, 1] * rot[1, 1]
+                     + ship.side_body[j, 2] * rot[1, 2] + y[1])
+            pz[j] = (ship.side_body[j, 0] * rot[2, 0] + ship.side_body[j, 1] * rot[2, 1]
+                     + ship.side_body[j, 2] * rot[2, 2] + y[2])
         if has_sea:
             s = _record_level(px, py, t, amp, sea, m0, coef0)
         else:

@@ -166,7 +166,8 @@ class DeckModel:
                 sill = pts[k, 2]
                 if zp[k] >= inside:
                     if not port.non_return:
-                        total += self._weir(zp[k], inside, sill, port.width_m, port.discharge_coefficient, port.height_m)
+                        total += self._weir(zp[k], inside, sill, port.width_m, port.discharge_coefficient,
+                                            port.height_m)
                 else:
                     total -= self._weir(inside, zp[k], sill, port.width_m, port.discharge_coefficient, port.height_m)
         return total
@@ -342,8 +343,10 @@ def _deck_rate_and_loads(volume_m3, position_m, rotation, velocity, centres_body
     sum_aw = 0.0
     for j in range(n):
         if level - zc[j] > 0.0:
-            rx = rotation[0, 0] * centres_body[j, 0] + rotation[0, 1] * centres_body[j, 1] + rotation[0, 2] * centres_body[j, 2]
-            ry = rotation[1, 0] * centres_body[j, 0] + rotation[1, 1] * centres_body[j, 1] + rotation[1, 2] * centres_body[j, 2]
+            rx = (rotation[0, 0] * centres_body[j, 0] + rotation[0, 1] * centres_body[j, 1]
+                  + rotation[0, 2] * centres_body[j, 2])
+            ry = (rotation[1, 0] * centres_body[j, 0] + rotation[1, 1] * centres_body[j, 1]
+                  + rotation[1, 2] * centres_body[j, 2])
             w = velocity[2] + velocity[3] * ry - velocity[4] * rx
             sum_a += ah[j]
             sum_aw += ah[j] * w
@@ -354,8 +357,10 @@ def _deck_rate_and_loads(volume_m3, position_m, rotation, velocity, centres_body
     for j in range(n):
         depth = level - zc[j]
         if depth > 0.0:
-            rx = rotation[0, 0] * centres_body[j, 0] + rotation[0, 1] * centres_body[j, 1] + rotation[0, 2] * centres_body[j, 2]
-            ry = rotation[1, 0] * centres_body[j, 0] + rotation[1, 1] * centres_body[j, 1] + rotation[1, 2] * centres_body[j, 2]
+            rx = (rotation[0, 0] * centres_body[j, 0] + rotation[0, 1] * centres_body[j, 1]
+                  + rotation[0, 2] * centres_body[j, 2])
+            ry = (rotation[1, 0] * centres_body[j, 0] + rotation[1, 1] * centres_body[j, 1]
+                  + rotation[1, 2] * centres_body[j, 2])
             w = velocity[2] + velocity[3] * ry - velocity[4] * rx
             p = rho * w * (dlevel - w) + rho * g * depth
             fz = -p * az[j]

@@ -42,17 +42,30 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from typing import NamedTuple
 
-import numpy as np
 import numba
+import numpy as np
 from numba import njit, prange
+from scipy.sparse import coo_matrix, csr_matrix, diags
 from scipy.spatial import cKDTree
 
 from ..constants import RHO_SEA_WATER_KG_M3
 from ..errors import InputError, LimitError
 from ..hull.mesh import Mesh
-from .green import (RHO_MODAL, GreenKind, column_table, green_params, near_image_maps, own_family_far_s,
-                    own_family_log_s, own_family_table_s, remainder_w, wall_family_far_s)
+from ..hull.panelling import CLOSURE_TOL, check_closed
+from .canal import RectangularCanal
 from .far_walls import aca_s_and_d, far_wall_blocks, periodic_wall_low_rank
+from .green import (
+    RHO_MODAL,
+    GreenKind,
+    column_table,
+    green_params,
+    near_image_maps,
+    own_family_far_s,
+    own_family_log_s,
+    own_family_table_s,
+    remainder_w,
+    wall_family_far_s,
+)
 from .kernels import MID_RATIO, gauss_nodes, gauss_sd_nodes, panel_arrays, panel_centers, panel_sd_q
 from .mirror import LAPACK_LOCK, DenseOwnBlock, MirrorSymmetricOwnBlock
 
@@ -282,7 +295,6 @@ def check_wetted_mesh(mesh: Mesh, field: str = "mesh", unbounded: bool = False,
         scale = float(np.ptp(mesh.vertices, axis=0).max())
         if zmax > 1e-6 * scale:
             raise InputError(field, "must be the wetted part in the water frame (all panels below z = 0)")
-    from ..hull.panelling import CLOSURE_TOL, check_closed
 
     check_closed(mesh, field, CLOSURE_TOL if closure_tol is None else float(closure_tol))
     return mesh
@@ -527,8 +539,6 @@ class EdgeGradient:
     (docs/validation/lifting.md, section 6). ``apply(values)``: (n, 3)."""
 
     def __init__(self, mesh: Mesh, cut_pairs=()):
-        from scipy.sparse import coo_matrix
-
         V, F = mesh.vertices, np.asarray(mesh.faces, dtype=np.int64)
         nrm, area = mesh.normals, mesh.areas
         n = len(F)
@@ -596,18 +606,16 @@ class SurfaceGradient:
             cc, nn, owner = c, nrm, np.arange(n)
         kq = min(3 * k + 1, len(cc))
         dist, idx = cKDTree(cc).query(c, k=kq)
-        rows, cols, vals, degenerate = _ls_stencils(np.ascontiguousarray(c), np.ascontiguousarray(nrm), np.ascontiguousarray(cc),
+        rows, cols, vals, degenerate = _ls_stencils(np.ascontiguousarray(c), np.ascontiguousarray(nrm),
+                                                    np.ascontiguousarray(cc),
                                         np.ascontiguousarray(nn), owner.astype(np.int64),
                                         np.ascontiguousarray(idx, dtype=np.int64), int(k), self.quadratic)
-        from scipy.sparse import csr_matrix
 
         self.operator = csr_matrix((vals, (rows, cols)), shape=(3 * n, n))
         #: panels whose stencil does not span the tangent plane even with every
         #: candidate (a row of slivers, a singular fit): they take the edge gradient
         self.degenerate = np.nonzero(degenerate)[0]
         if len(self.degenerate) and self._has_edges(mesh):
-            from scipy.sparse import diags
-
             pick = np.zeros(3 * n)
             pick[(3 * self.degenerate[:, None] + np.arange(3)).ravel()] = 1.0
             self.operator = (self.operator + diags(pick) @ EdgeGradient(mesh).operator).tocsr()
@@ -676,14 +684,13 @@ class DoubleBodySolver:
     wall images (see :meth:`solve`)."""
 
     def __init__(self, mesh: Mesh, canal=None, unbounded: bool = False, far_ratio: float = FAR_RATIO):
-        from .canal import RectangularCanal
-
         self.unbounded = bool(unbounded)
         self.mesh = check_wetted_mesh(mesh, unbounded=self.unbounded)
         if canal is None:
             canal = RectangularCanal(math.inf, math.inf)
         if not isinstance(canal, RectangularCanal):
-            raise InputError("canal", "the image solver needs a rectangular canal (use PanelledCanalSolver for sections)")
+            raise InputError("canal", "the image solver needs a rectangular canal (use "
+                                      "PanelledCanalSolver for sections)")
         self.canal = canal
         self.far_ratio = float(far_ratio)
         self.timings_s: dict[str, float] = {}
@@ -984,7 +991,7 @@ class DoubleBodySolver:
             for y in offsets:
                 yield self.solve(y, speed_m_s)
             return
-        self.mirror_map  # cached before the threads read it
+        _ = self.mirror_map  # cached before the threads read it
         if not own.factorised:
             t = time.perf_counter()
             own.factorise()

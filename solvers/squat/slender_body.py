@@ -49,6 +49,8 @@ from numba import vectorize
 
 from ..constants import G_M_S2, RHO_SEA_WATER_KG_M3
 from ..errors import InputError, require_finite, require_positive_finite
+from ..hull.clip import chain_segments, plane_section
+from ..hull.hydrostatics import clip_at_waterline
 from .green import _ln_ratio, _ln_sinh2
 from .squat import checked_depth_froude, sinkage_trim
 
@@ -118,7 +120,7 @@ class SectionalCurves:
         """int x^2 B dx about midship, exact for piecewise-linear B."""
         return float(_poly_lin_integral(self.x_m, self.beam_m, 2))
 
-    def closed_transom(self, closure_m: float) -> "SectionalCurves":
+    def closed_transom(self, closure_m: float) -> SectionalCurves:
         """The curves with the aft end closed linearly to S = B = 0 over
         ``closure_m`` behind the first station (no change if already 0)."""
         closure_m = require_positive_finite("transom_closure_m", closure_m)
@@ -148,9 +150,6 @@ def sectional_curves(hull_mesh, draft_m: float, lpp_m: float, n_stations: int = 
     Each section chain is closed along the waterline (exact: the lid is
     flat); B(x) is the breadth spanned by the chains' waterline ends.
     A submerged loop (bulb ahead of the stem) adds area but no breadth."""
-    from ..hull.clip import chain_segments, plane_section
-    from ..hull.hydrostatics import clip_at_waterline
-
     draft_m = require_positive_finite("draft_m", draft_m)
     lpp_m = require_positive_finite("lpp_m", lpp_m)
     if not isinstance(n_stations, (int, np.integer)) or not 3 <= n_stations <= MAX_STATIONS:
@@ -251,7 +250,8 @@ def _check_flow(depth_m, width_m, offset_m, speed_m_s, curves, g):
     if math.isfinite(W):
         half_b = 0.5 * float(np.max(curves.beam_m))
         if abs(y0) + half_b >= 0.5 * W:
-            raise InputError("offset_m", f"|offset| + B/2 = {abs(y0) + half_b:g} m must be less than W/2 = {0.5 * W:g} m")
+            raise InputError("offset_m", f"|offset| + B/2 = {abs(y0) + half_b:g} m must be "
+                                         f"less than W/2 = {0.5 * W:g} m")
     return h, W, y0, U, fr
 
 

@@ -31,13 +31,13 @@ import io
 import math
 
 import numpy as np
+from scipy import stats
 
 from solvers.errors import InputError
 
 from .extremes import HOURS_3_S
 from .intervals import clopper_pearson, mttf_exponential, ochi_extreme_interval, pooled_ochi_extreme
-from .weibull import (VM_KEYS, capacity_note, fit_weibull_least_squares, vm_block, vm_exceeds_capacity,
-                      weibull_extreme)
+from .weibull import VM_KEYS, capacity_note, fit_weibull_least_squares, vm_block, vm_exceeds_capacity, weibull_extreme
 
 VM_BOOTSTRAP_RESAMPLES = 200  # each refits the LS Weibull (~4 ms): ~1 s a cell
 MIN_WEIBULL_EVENTS = 5  # fewest maxima solvers.stats.weibull fits two parameters to
@@ -78,8 +78,6 @@ def _pooled_extreme(records, m0_key, n_key, exposure_s, risk, confidence, seed, 
 def _vm_delta_interval(fit, n_o, confidence):
     """Delta-method interval of V_m = eta (ln n_o)^(1/xi) from the fit's
     asymptotic covariance (lower clipped at 0)."""
-    from scipy import stats
-
     ln_n = math.log(n_o)
     vm = fit.eta * ln_n ** (1.0 / fit.xi)
     grad = np.array([ln_n ** (1.0 / fit.xi), -vm * math.log(ln_n) / fit.xi ** 2])
@@ -137,7 +135,7 @@ def _failure_block(prefix, records, flag_key, time_key, exposure_s, confidence):
     k = sum(flags)
     cp = clopper_pearson(k, n, confidence)
     durations = []
-    for r, f in zip(records, flags):
+    for r, f in zip(records, flags, strict=True):
         discard = (r["simulated_s"] - r["record_s"]) if r.get("simulated_s") is not None else 0.0
         t_fail = r.get(time_key)
         if f and t_fail is not None:

@@ -16,13 +16,16 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
 
 from ..constants import RHO_SEA_WATER_KG_M3
 from ..errors import InputError, require_finite, require_positive_finite
+from ..hull.vessel import load_vessel
+from ..jsonfile import read_json_object
+from ..squat.canal import RectangularCanal, make_canal
 from .tide import HarmonicTide, TideSeries
 
 MAX_LEGS = 200
@@ -172,7 +175,7 @@ def parse_utc(field_name: str, text) -> float:
 
 
 def format_utc(t_s: float) -> str:
-    return datetime.fromtimestamp(round(float(t_s), 3), tz=timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    return datetime.fromtimestamp(round(float(t_s), 3), tz=UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
 
 
 def _obj(d, name: str, keys: set) -> dict:
@@ -239,8 +242,6 @@ def _waves(d, p: str) -> Waves | None:
 
 def _bed_depth(canal, offset_m: float, beam_m: float, p: str) -> float:
     """Shallowest bed under the hull at the offset (m below chart datum); the hull must fit."""
-    from ..squat.canal import RectangularCanal
-
     if isinstance(canal, RectangularCanal):
         if abs(offset_m) + 0.5 * beam_m >= 0.5 * canal.width_m:
             raise InputError(p + ".offset_m", f"offset {offset_m:g} m puts the hull side into the canal wall")
@@ -287,7 +288,8 @@ def _tide(d) -> TideSeries | HarmonicTide:
         else:
             key, period_h = "speed_deg_h", 360.0 / require_positive_finite(p + ".speed_deg_h", c["speed_deg_h"])
         if not MIN_PERIOD_H <= period_h <= MAX_PERIOD_H:
-            raise InputError(f"{p}.{key}", f"the period {period_h:g} h is not in [{MIN_PERIOD_H:g}, {MAX_PERIOD_H:g}] h")
+            raise InputError(f"{p}.{key}",
+                             f"the period {period_h:g} h is not in [{MIN_PERIOD_H:g}, {MAX_PERIOD_H:g}] h")
         omegas.append(2 * math.pi / (3600.0 * period_h))
         phases.append(math.radians(require_finite(p + ".phase_deg", c.get("phase_deg", 0.0))))
     if abs(mean) + sum(amps) > MAX_TIDE_LEVEL_M:
@@ -300,8 +302,6 @@ def _read(source) -> dict:
     if isinstance(source, dict):
         return source
     if isinstance(source, (str, Path)) and not str(source).lstrip().startswith("{"):
-        from ..jsonfile import read_json_object
-
         return read_json_object(Path(source), "transit", MAX_DEFINITION_BYTES, "transit")
     try:
         d = json.loads(source)
@@ -314,9 +314,6 @@ def _read(source) -> dict:
 
 def load_transit(source) -> Transit:
     """A :class:`Transit` from a file path, a JSON string or a dict (docs/transits.md)."""
-    from ..hull.vessel import load_vessel
-    from ..squat.canal import make_canal
-
     d = _obj(_read(source), "", TOP_KEYS)
     vessel_spec = _req(d, "vessel", "")
     if not isinstance(vessel_spec, (str, dict)):
@@ -362,9 +359,10 @@ def load_transit(source) -> Transit:
         x = math.inf if isinstance(r, str) and r.strip().lower() == "inf" else \
             require_positive_finite(f"hydrodynamics.depth_ratios[{i}]", r, allow_inf=True)
         if x <= 1.0:
-            raise InputError(f"hydrodynamics.depth_ratios[{i}]", f"must exceed 1 (water deeper than the draught), got {x:g}")
+            raise InputError(f"hydrodynamics.depth_ratios[{i}]", "must exceed 1 (water deeper "
+                                                                 f"than the draught), got {x:g}")
         rs.append(x)
-    if any(b <= a for a, b in zip(rs, rs[1:])):
+    if any(b <= a for a, b in zip(rs, rs[1:], strict=False)):
         raise InputError("hydrodynamics.depth_ratios", "must be strictly increasing")
     wmin = require_positive_finite("hydrodynamics.omega_min_rad_s", hy.get("omega_min_rad_s", hd.omega_min_rad_s))
     wmax = require_positive_finite("hydrodynamics.omega_max_rad_s", hy.get("omega_max_rad_s", hd.omega_max_rad_s))
@@ -467,6 +465,7 @@ def load_transit(source) -> Transit:
         if leg.charted_depth_m + hi <= tmax:
             fld = f"route[{i}].canal." + ("depth_m" if "depth_m" in leg.canal else "points_y_z_m")
             raise InputError(fld, f"the bed under the hull is {leg.charted_depth_m:g} m below chart datum: even at the "
-                                  f"highest tide of the window ({hi:.3f} m) the water ({leg.charted_depth_m + hi:.3f} m) "
+                                  f"highest tide of the window ({hi:.3f} m) the water "
+                                  f"({leg.charted_depth_m + hi:.3f} m) "
                                   f"is not deeper than the draught {tmax:g} m")
     return tr

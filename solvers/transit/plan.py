@@ -41,11 +41,18 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 
+from ..constants import G_M_S2
 from ..errors import InputError
+from ..hull.panelling import panel_wetted_hull
+from ..hull.vessel import load_vessel
+from ..waves import JonswapSpectrum
+from . import hydro, squat_grid
 from .definition import Transit, format_utc, load_transit
+from .hydro import heading_weights, hydro_coefficients, keel_transfer, motion_rao, response_moments, rigid_body
 from .rice import crossing_rate_per_s, touch_probability
 from .squat_grid import DRY_MARGIN_M, LegSquat, canal_at_level, lattice, solve_level, vessel_fingerprint
 
@@ -102,8 +109,6 @@ class TransitPlan:
         """``progress(what)`` is told of each solve (text); ``legs_progress(done, total)`` of the
         legs fully solved (squat, and the wave response of a leg with waves), once at the start
         and after each leg completes."""
-        from ..hull.vessel import load_vessel
-
         self.transit = tr = transit if isinstance(transit, Transit) else load_transit(transit)
         self.cache_dir = cache_dir
         t0 = time.perf_counter()
@@ -111,7 +116,6 @@ class TransitPlan:
         self.fingerprint = vessel_fingerprint(self.vessel)
         self.timings_s = {}
         self.counts = {"squat_levels": 0, "hydro_depths": 0}  # used (solved or read from the cache)
-        from . import hydro, squat_grid
 
         n0 = (squat_grid.SOLVE_COUNT["squat"], hydro.SOLVE_COUNT["hydro"])
         self._progress = progress
@@ -162,7 +166,8 @@ class TransitPlan:
                 self._report(f"squat: leg {i + 1}/{len(tr.legs)} level {z:+.2f} m")
             ls = LegSquat(levels, results)
             if not ls.solved:
-                raise InputError(f"route[{i}].speed_m_s", f"the squat solver refuses leg {leg.name!r} at every tide level "
+                raise InputError(f"route[{i}].speed_m_s", "the squat solver refuses leg "
+                                                          f"{leg.name!r} at every tide level "
                                                           f"of the window: {ls.refusal}")
             out.append(ls)
             if leg.waves is None:  # nothing more to solve for this leg
@@ -182,10 +187,6 @@ class TransitPlan:
         return pts, draughts
 
     def _solve_waves(self, squats, n_threads) -> list[LegModel]:
-        from ..hull.panelling import panel_wetted_hull
-        from ..waves import JonswapSpectrum
-        from .hydro import heading_weights, hydro_coefficients, keel_transfer, motion_rao, response_moments, rigid_body
-
         tr, v = self.transit, self.vessel
         T = tr.draught_mean_m
         legs_needing = [i for i, leg in enumerate(tr.legs) if leg.waves is not None]
@@ -344,8 +345,6 @@ class TransitPlan:
         same as planning the definition with those draughts. None when the definition
         or the solvers refuse it (a draught not below the vessel's depth, a leg refused at
         every level): such a draught does not pass."""
-        from dataclasses import replace
-
         tr = self.transit
         t2 = replace(tr, draught_fore_m=tr.draught_fore_m + draught_increase_m,
                      draught_aft_m=tr.draught_aft_m + draught_increase_m)
@@ -439,14 +438,10 @@ class TransitPlan:
 
     @staticmethod
     def _squat_solves():
-        from . import squat_grid
-
         return squat_grid.SOLVE_COUNT["squat"]
 
     @staticmethod
     def _hydro_solves():
-        from . import hydro
-
         return hydro.SOLVE_COUNT["hydro"]
 
     # -- the answer --------------------------------------------------------
@@ -463,7 +458,8 @@ class TransitPlan:
             deps.append({
                 "departure_utc": format_utc(d),
                 "p_touch": float(ev["p_touch"][k]),
-                "expected_touches": float(ev["expected_touches"][k]) if math.isfinite(ev["expected_touches"][k]) else None,
+                "expected_touches": (float(ev["expected_touches"][k]) if math.isfinite(ev["expected_touches"][k])
+                                     else None),
                 "min_net_ukc_m": net if math.isfinite(net) else None,
                 "limiting_leg": names[int(ev["limiting_leg"][k])],
                 "limiting_keel_point": KEEL_POINTS[int(ev["limiting_keel_point"][k])],
@@ -492,7 +488,7 @@ class TransitPlan:
             "entry_s": float(self.transit.leg_entry_s[lm.index]), "offset_m": leg.offset_m,
             "charted_depth_m": leg.charted_depth_m, "allowance_m": leg.allowance_m, "tide_lag_s": leg.tide_lag_s,
             "keel_points": [{"name": n, "x_m": float(p[0]), "y_m": float(p[1]), "draught_m": float(t)}
-                            for n, p, t in zip(KEEL_POINTS, lm.points_xy_m, lm.draughts_m)],
+                            for n, p, t in zip(KEEL_POINTS, lm.points_xy_m, lm.draughts_m, strict=True)],
             "squat": {
                 "method": self.transit.squat.method, "mesh": self.transit.squat.mesh,
                 "levels_m": [float(z) for z in sq.levels_m],
@@ -508,7 +504,8 @@ class TransitPlan:
                 "depth_ratios": [None if math.isinf(r) else float(r) for r in lm.ratios],
                 "sigma_m": {n: [float(math.sqrt(m)) for m in lm.m0[:, k]] for k, n in enumerate(KEEL_POINTS)},
                 "tz_s": {n: [float(2 * math.pi * math.sqrt(a / b)) if b > 0 else None
-                             for a, b in zip(lm.m0[:, k], lm.m2[:, k])] for k, n in enumerate(KEEL_POINTS)},
+                             for a, b in zip(lm.m0[:, k], lm.m2[:, k], strict=True)] for k,
+                             n in enumerate(KEEL_POINTS)},
                 "energy_fraction": [float(f) for f in lm.energy_fraction],
             }
         return d
@@ -518,8 +515,6 @@ def _omega_grid(h, depth_m: float) -> np.ndarray:
     """The solved wave frequencies at a depth: Capytaine's finite-depth Green function
     fails at small k h (refused below 0.1, its Prony fit failing at 0.11), so the grid
     starts no lower than where k h = :data:`MIN_KH`."""
-    from ..constants import G_M_S2
-
     wmin = h.omega_min_rad_s
     if math.isfinite(depth_m):
         k = MIN_KH / depth_m

@@ -24,7 +24,9 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+from scipy.interpolate import PchipInterpolator
 
+from .. import squat  # looked up at call time: the tests replace squat.run_squat_study
 from ..errors import InputError
 
 SQUAT_CACHE_VERSION = 1
@@ -125,8 +127,6 @@ def solve_level(vessel, vessel_fp: str, draught_m: float, gm_m: float, canal: di
                 speed_m_s: float, options, rho_kg_m3: float, cache_dir=None) -> dict:
     """Squat at one level: the fields of :data:`FIELDS` from the squat study, or
     ``{"refused": rule}`` when the squat solver refuses the case (too shallow, too fast)."""
-    from ..squat import run_squat_study
-
     key = squat_key(vessel_fp, draught_m, gm_m, canal, offset_m, speed_m_s, options.method, options.mesh,
                     options.free_surface, rho_kg_m3)
     path = None if cache_dir is None else Path(cache_dir) / f"transit-squat-{key[:32]}.json"
@@ -136,8 +136,8 @@ def solve_level(vessel, vessel_fp: str, draught_m: float, gm_m: float, canal: di
             return got["result"]
     v = replace(vessel, draft_m=draught_m, gm_m=gm_m, kg_m=None)
     try:
-        study = run_squat_study(v, canal, [offset_m], speed_m_s=speed_m_s, gm_m=gm_m, mesh=options.mesh,
-                                method=options.method, free_surface=options.free_surface, rho_kg_m3=rho_kg_m3)
+        study = squat.run_squat_study(v, canal, [offset_m], speed_m_s=speed_m_s, gm_m=gm_m, mesh=options.mesh,
+                                      method=options.method, free_surface=options.free_surface, rho_kg_m3=rho_kg_m3)
         r = study["results"][0]
         result = {k: (None if r.get(k) is None else float(r[k])) for k in FIELDS}
     except InputError as exc:
@@ -182,8 +182,6 @@ class LegSquat:
                              if "refused" in results[i]), None)
         self._fits = None
         if len(run) >= 2:
-            from scipy.interpolate import PchipInterpolator
-
             x = self.levels_m[run]
             self._fits = {k: PchipInterpolator(x, [results[i][k] for i in run], extrapolate=False)
                           for k in ("sinkage_m", "trim_rad", "heel_rad")}

@@ -152,7 +152,8 @@ def test_sign_in_submit_watch_open_and_download(browser, served, tmp_path):
     page.wait_for_function("i => i.complete && i.naturalWidth > 0", arg=img)
     src = img.get_attribute("src")
     assert src.startswith("blob:")
-    svg = page.evaluate("async u => { const r = await fetch(u); return [r.headers.get('content-type'), await r.text()]; }", src)
+    svg = page.evaluate("async u => { const r = await fetch(u); return "
+                        "[r.headers.get('content-type'), await r.text()]; }", src)
     assert svg[0] == "image/svg+xml" and "<svg" in svg[1]
     assert page.locator("#offsets-table tbody tr").count() == 2
     assert page.locator("#offsets-table thead th").first.text_content() == "offset [m]"
@@ -161,7 +162,8 @@ def test_sign_in_submit_watch_open_and_download(browser, served, tmp_path):
         figures.append("pressure")
     for name in figures:
         page.wait_for_selector(f"#plot-{name} img", timeout=60_000)
-    page.wait_for_function("() => [...document.querySelectorAll('figure.plot img')].every(i => i.complete && i.naturalWidth > 0)")
+    page.wait_for_function("() => [...document.querySelectorAll('figure.plot img')].every(i => "
+                           "i.complete && i.naturalWidth > 0)")
     page.screenshot(path=str(ARTIFACTS / "dashboard-result.png"), full_page=True)
 
     # redraw the offset figures at another speed; a speed beyond the model's limit is refused on the field
@@ -204,7 +206,8 @@ def test_a_study_waiting_with_no_worker_is_reported(browser, tmp_path, hull_data
 
         from tests.service.test_campaign_api import campaign
 
-        r = httpx.post(api.base_url + "/v1/seakeeping-campaigns", json=campaign(), headers={"X-API-Key": key}, timeout=60)
+        r = httpx.post(api.base_url + "/v1/seakeeping-campaigns", json=campaign(), headers={"X-API-Key": key},
+                       timeout=60)
         assert r.status_code == 202, r.text
         page, _ = new_page(browser, height=700)
         sign_in(page, api, key, "?queued_warn_s=2")
@@ -311,7 +314,8 @@ def test_campaign_submit_watch_progress_open_matrices_and_download(browser, serv
         page.screenshot(path=str(ARTIFACTS / "campaign-timeout.png"))
         raise AssertionError(f"campaign not finished:\n{serve.tail()}") from None
     print(f"campaign finished {time.monotonic() - t0:.1f} s after submission")
-    assert page.evaluate("[document.querySelector('#camp-progress').value, document.querySelector('#camp-progress').max]") == [2, 2]
+    assert page.evaluate("[document.querySelector('#camp-progress').value, "
+                         "document.querySelector('#camp-progress').max]") == [2, 2]
     assert "2 of 2 realisations done (100 %)" in page.text_content("#camp-progress-text")
     assert page.is_hidden("#camp-cancel")
 
@@ -321,7 +325,8 @@ def test_campaign_submit_watch_progress_open_matrices_and_download(browser, serv
     assert matrix.locator("thead th").all_text_contents() == ["heading [deg]", "Hs 0.5 m, Tz 2.5 s", "Hs 1 m, Tz 2.5 s"]
     for cell in matrix.locator("tbody td").all():
         text = cell.text_content()
-        assert re.fullmatch(r"(-|\d+\.\d\d) / (-|\d+\.\d) / (-|\d+\.\d)( \(fails a criterion\))?|cap \(capsized\)", text), text
+        assert re.fullmatch(r"(-|\d+\.\d\d) / (-|\d+\.\d) / (-|\d+\.\d)( \(fails a criterion\))?|cap \(capsized\)",
+                            text), text
         assert cell.get_attribute("class") in ("pass", "fail", "cap")
     assert page.locator("#limits-table tbody tr").count() == 1
     assert page.locator("#polar-table tbody tr").count() == 2

@@ -8,7 +8,6 @@ of ``check_home`` below still run."""
 from __future__ import annotations
 
 import errno
-import os
 import sqlite3
 import subprocess
 import time
@@ -28,7 +27,8 @@ pytestmark = pytest.mark.slow
 def _can_mount(tmp_path: Path) -> bool:
     d = tmp_path / "probe-mount"
     d.mkdir()
-    ok = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(d)], capture_output=True).returncode == 0
+    ok = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(d)],
+                        capture_output=True).returncode == 0
     if ok:
         subprocess.run(["umount", str(d)], check=True)
     return ok

@@ -72,7 +72,7 @@ def test_plane_section_is_the_cut_of_clip_below(normal, offset, tri):
     np.testing.assert_array_equal(seg + nv, ref.segments)
     np.testing.assert_array_equal(pts, ref.mesh.vertices[nv:])
     # and the polygons drawn from either agree
-    for p, q in zip(chain_segments(seg, pts), ref.polygons()):
+    for p, q in zip(chain_segments(seg, pts), ref.polygons(), strict=True):
         np.testing.assert_array_equal(p, q)
 
 
@@ -132,7 +132,8 @@ def _clip_below_by_arrays(mesh: Mesh, normal, offset):
     p_ab, p_ac = new_id[:m1], new_id[m1:2 * m1]
     p_bc, p_ca = new_id[2 * m1:2 * m1 + m2], new_id[2 * m1 + m2:]
     faces = np.vstack([f[whole], np.column_stack([tri[full], tri[full][:, 2]]),
-                       np.column_stack([t1[:, 0], p_ab, p_ac, p_ac]), np.column_stack([t2[:, 0], t2[:, 1], p_bc, p_ca])])
+                       np.column_stack([t1[:, 0], p_ab, p_ac, p_ac]), np.column_stack([t2[:, 0], t2[:, 1], p_bc,
+                                                                                       p_ca])])
     seg = np.vstack([np.column_stack([p_ac, p_ab]), np.column_stack([p_ca, p_bc])])
     return np.vstack([v, pts]), faces, seg[seg[:, 0] != seg[:, 1]]
 

@@ -15,7 +15,13 @@ from solvers.errors import InputError
 from solvers.hull.checks import check_mesh
 from solvers.hull.hydrostatics import hydrostatics
 from solvers.hull.parametric import build_parametric
-from solvers.hull.parametric.fishing import FishingForm, build, required_freeing_port_area_m2, standard_sheer_m, validate
+from solvers.hull.parametric.fishing import (
+    FishingForm,
+    build,
+    required_freeing_port_area_m2,
+    standard_sheer_m,
+    validate,
+)
 from solvers.hull.stability import gz_curve
 from solvers.hull.stability_criteria import is_code_2008_fishing
 from solvers.hull.vessel import load_vessel
@@ -89,7 +95,8 @@ def test_deck_sheer_camber_and_bulwark(fishing24):
     assert de[i_mid, 2] == pytest.approx(g.depth_m, abs=1e-3)
     assert de[0, 2] == pytest.approx(g.depth_m + hull["sheer_aft_m"], abs=1e-9)
     assert de[-1, 2] == pytest.approx(g.depth_m + hull["sheer_fore_m"], abs=1e-9)
-    assert de[-1, 1] == pytest.approx(0.0, abs=1e-12) and de[-1, 0] == pytest.approx(0.5 * g.lpp_m + hull["stem_rake_m"])
+    assert de[-1, 1] == pytest.approx(0.0, abs=1e-12) and de[-1,
+                                                             0] == pytest.approx(0.5 * g.lpp_m + hull["stem_rake_m"])
     # every deck-edge point is a mesh vertex
     d = np.linalg.norm(g.mesh.vertices[None, :, :] - de[:, None, :], axis=2).min(axis=1)
     assert d.max() < 1e-9
@@ -113,9 +120,9 @@ def test_deck_sheer_camber_and_bulwark(fishing24):
     assert b.top_m[0, 0] == b.x_aft_m and b.top_m[-1, 0] == b.x_fore_m
 
 
-@pytest.mark.parametrize("L, l, h, rule, expected", [
+@pytest.mark.parametrize("L, well_m, h, rule, expected", [
     (24.6, 10.0, 1.0, "fishing", 0.07 * 10.0),
-    (24.6, 23.3, 1.0, "fishing", 0.07 * 0.7 * 24.6),       # l capped at 0.7 L
+    (24.6, 23.3, 1.0, "fishing", 0.07 * 0.7 * 24.6),       # the well length capped at 0.7 L
     (18.0, 10.0, 1.0, "fishing", 0.0525 * 10.0),          # K interpolated 12 m -> 24 m
     (10.0, 5.0, 1.0, "fishing", 0.035 * 5.0),
     (100.0, 15.0, 1.0, "load_line", 0.7 + 0.035 * 15.0),
@@ -123,8 +130,8 @@ def test_deck_sheer_camber_and_bulwark(fishing24):
     (24.6, 10.0, 1.5, "fishing", 0.7 + 0.004 * 10.0 * 3),  # 0.3 m over 1.2 m
     (24.6, 10.0, 0.6, "fishing", 0.7 - 0.004 * 10.0 * 3),  # 0.3 m under 0.9 m
 ])
-def test_freeing_port_area_rule(L, l, h, rule, expected):
-    assert required_freeing_port_area_m2(l, L, h, rule) == pytest.approx(expected, rel=1e-12)
+def test_freeing_port_area_rule(L, well_m, h, rule, expected):
+    assert required_freeing_port_area_m2(well_m, L, h, rule) == pytest.approx(expected, rel=1e-12)
 
 
 def test_catalogue_freeing_ports_meet_the_rule(fishing24):

@@ -6,8 +6,14 @@ from __future__ import annotations
 import pytest
 
 from app.plots.figure import PlotUnavailable
-from app.plots.squat import (FAIRWAY_LIFTING, free_surface_data, pressure_data, side_force_data, sinkage_offset_data,
-                             sinkage_speed_data)
+from app.plots.squat import (
+    FAIRWAY_LIFTING,
+    free_surface_data,
+    pressure_data,
+    side_force_data,
+    sinkage_offset_data,
+    sinkage_speed_data,
+)
 from tests.plots._study import lifting_study, study
 
 OFFSETS = [150.0, 0.0, 75.0]
@@ -17,7 +23,8 @@ def test_side_force_adds_the_cross_flow_drag_scaled_by_u2():
     result, request = lifting_study(OFFSETS, drift_deg=5.0)
     data = side_force_data(result, request, speed_m_s=3.0)
     rows = sorted(result["offsets"], key=lambda r: r["offset_m"])
-    for panel, key, total, div in zip(data.panels, ("F2_N", "F6_Nm"), ("F2_total_N", "F6_total_Nm"), (1e3, 1e6)):
+    for panel, key, total, div in zip(data.panels, ("F2_N", "F6_Nm"), ("F2_total_N", "F6_total_Nm"), (1e3, 1e6),
+                                      strict=False):
         linear, _, with_cross_flow = panel.series
         assert FAIRWAY_LIFTING in linear.label and "cross-flow" in with_cross_flow.label
         assert linear.y == pytest.approx(tuple(9.0 * r[key] / div for r in rows))

@@ -19,7 +19,7 @@ def deck():
     tops = []
     xs = np.linspace(-L / 2, L / 2, 11)
     for side in (1, -1):
-        for x0, x1 in zip(xs[:-1], xs[1:]):
+        for x0, x1 in zip(xs[:-1], xs[1:], strict=True):
             tops.append(Opening(np.array([(x0 + x1) / 2, side * B / 2, D + 0.6]) - COG, x1 - x0, math.inf, 0.6))
     ports = [Opening(np.array([x, s * B / 2, D + 0.05]) - COG, 1.2, 0.3, 0.6, non_return=(x > 0))
              for x in (-5.0, 3.0) for s in (1, -1)]
@@ -49,7 +49,7 @@ def test_compiled_rate_and_loads_equal_the_methods(deck, seed):
         amp, kx, ph = rng.uniform(0.5, 2.5), rng.uniform(0.1, 0.5), rng.uniform(0, 6)
         base = D - COG[2] + pos[2] + rng.normal(0, 0.8)
 
-        def outside(pts):
+        def outside(pts, base=base, amp=amp, kx=kx, ph=ph):
             return base + amp * np.cos(kx * pts[:, 0] + 0.3 * pts[:, 1] + ph)
 
         dv_ref, f_ref = reference(deck, vol, pos, rot, nu, acc, outside)

@@ -95,8 +95,9 @@ def test_one_name_for_the_required_clearance_and_the_clis_mesh_default(service):
     assert got["required_ukc_m"] == 1.0 and "required_keel_clearance_m" not in got
     assert got["mesh"] == "medium"  # as fairway squat --mesh (docs/validation/squat_convergence.md)
     assert service.dispatch.enqueued[-1][2] == 120 + 60 * 6 * 4  # the medium mesh's work
-    from app.cli.squat import register  # the CLI's default is the same
     import argparse
+
+    from app.cli.squat import register  # the CLI's default is the same
     sub = argparse.ArgumentParser().add_subparsers()
     register(sub)
     assert sub.choices["squat"].get_default("mesh") == got["mesh"]
@@ -130,7 +131,8 @@ def test_solver_input_error_maps_to_422(service, monkeypatch):
 
 
 def test_malformed_json_is_422_problem(service):
-    r = service.client.post("/v1/squat-studies", content=b"{not json", headers={**service.h(), "Content-Type": "application/json"})
+    r = service.client.post("/v1/squat-studies", content=b"{not json", headers={**service.h(),
+                                                                                "Content-Type": "application/json"})
     assert_problem(r, 422)
 
 
@@ -150,7 +152,8 @@ def test_body_over_limit_is_413_problem(service):
         for _ in range(70):
             yield b" " * 1024
 
-    r = service.client.post("/v1/squat-studies", content=chunks(), headers={**service.h(), "Content-Type": "application/json"})
+    r = service.client.post("/v1/squat-studies", content=chunks(), headers={**service.h(),
+                                                                            "Content-Type": "application/json"})
     assert_problem(r, 413)
 
 
@@ -241,7 +244,8 @@ def test_keyset_pagination_and_filters(service):
     # time filters
     with session_scope(service.settings) as s:
         created = s.get(Job, ids[3]).created_at
-    after = service.client.get("/v1/squat-studies", params={"created_after": created.isoformat(), "vessel": "mega-jumbo",
+    after = service.client.get("/v1/squat-studies", params={"created_after": created.isoformat(),
+                                                            "vessel": "mega-jumbo",
                                                             "page_size": 10}, headers=service.h()).json()
     assert set(ids[4:]) <= {j["id"] for j in after["items"]} and ids[3] not in {j["id"] for j in after["items"]}
     before = service.client.get("/v1/squat-studies", params={"created_before": created.isoformat()},
@@ -252,13 +256,17 @@ def test_keyset_pagination_and_filters(service):
 def test_pagination_bad_input(service):
     assert_problem(service.client.get("/v1/squat-studies", params={"page_token": "garbage!"}, headers=service.h()),
                    422, "page_token")
-    assert_problem(service.client.get("/v1/squat-studies", params={"page_size": 11}, headers=service.h()), 422, "page_size")
-    assert_problem(service.client.get("/v1/squat-studies", params={"page_size": 0}, headers=service.h()), 422, "page_size")
-    assert_problem(service.client.get("/v1/squat-studies", params={"status": "done"}, headers=service.h()), 422, "status")
+    assert_problem(service.client.get("/v1/squat-studies", params={"page_size": 11}, headers=service.h()), 422,
+                   "page_size")
+    assert_problem(service.client.get("/v1/squat-studies", params={"page_size": 0}, headers=service.h()), 422,
+                   "page_size")
+    assert_problem(service.client.get("/v1/squat-studies", params={"status": "done"}, headers=service.h()), 422,
+                   "status")
     assert_problem(service.client.get("/v1/squat-studies", params={"created_after": "2026-01-01T00:00:00"},
                                       headers=service.h()), 422, "created_after")
     # an offset that moves the instant outside years 1..9999 in UTC (found by schemathesis: was a 500)
-    for field, value in (("created_after", "0001-01-01T00:00:00+01:00"), ("created_before", "9999-12-31T23:59:59-01:00")):
+    for field, value in (("created_after", "0001-01-01T00:00:00+01:00"), ("created_before",
+                                                                          "9999-12-31T23:59:59-01:00")):
         for path in ("/v1/squat-studies", "/v1/seakeeping-campaigns"):
             assert_problem(service.client.get(path, params={field: value}, headers=service.h()), 422, field)
 
@@ -282,9 +290,11 @@ def test_batch_creates_one_job_each_and_reports_them(service):
 
 def test_batch_limits_and_item_errors(service):
     item = {"kind": "squat_study", "request": study()}
-    assert_problem(service.client.post("/v1/batches", json={"requests": [item] * 6}, headers=service.h()), 422, "requests")
+    assert_problem(service.client.post("/v1/batches", json={"requests": [item] * 6}, headers=service.h()), 422,
+                   "requests")
     assert_problem(service.client.post("/v1/batches", json={"requests": []}, headers=service.h()), 422, "requests")
-    bad = [item, {"kind": "squat_study", "request": study(gm_m=-1)}, {"kind": "squat_study", "request": study(vessel="nope")}]
+    bad = [item, {"kind": "squat_study", "request": study(gm_m=-1)}, {"kind": "squat_study",
+                                                                      "request": study(vessel="nope")}]
     body = assert_problem(service.client.post("/v1/batches", json={"requests": bad}, headers=service.h()), 422)
     fields = [e["field"] for e in body["errors"]]
     assert "requests.1.request.gm_m" in fields
@@ -360,9 +370,8 @@ def test_healthz(service):
     assert r.status_code == 200 and r.json()["broker"] == "ok"
     # no worker process has a heartbeat row here: the API is up, jobs would wait
     assert r.json()["status"] == "degraded" and r.json()["workers"]["alive"] == 0
-    from workers.liveness import WorkerBeat
-
     from app.core.db import database
+    from workers.liveness import WorkerBeat
 
     WorkerBeat(database(service.settings), "h:1", service.settings.queue, 1.0).set("warming")
     assert service.client.get("/healthz").json()["status"] == "warming up"

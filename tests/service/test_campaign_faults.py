@@ -18,9 +18,18 @@ import time
 
 import pytest
 
-from tests.service._service_procs import TERMINAL, Api, Proc, backend_env, create_key, free_port, leftover_processes, service_env
+from tests.service._service_procs import (
+    TERMINAL,
+    Api,
+    Proc,
+    backend_env,
+    create_key,
+    free_port,
+    leftover_processes,
+    service_env,
+)
 from tests.service.test_campaign_api import campaign
-from tests.service.test_campaign_e2e import expected_rows, realisation_rows, submit, get, wait
+from tests.service.test_campaign_e2e import expected_rows, get, realisation_rows, submit, wait
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(300)]
 
@@ -96,7 +105,7 @@ def test_sigkilled_campaign_worker_rows_once_and_summary_undisturbed(tmp_path, h
             assert realisation_rows(env, job_id) == expected_rows(body)  # each exactly once, its own seed
             cells = get(api, "alpha", f"{job_id}/cells").json()["items"]
             assert len(reference) == len(cells) == 2
-            for got, want in zip(cells, reference):
+            for got, want in zip(cells, reference, strict=True):
                 assert {k: v for k, v in got.items() if k != "index"} == {
                     k: v for k, v in want.items() if k != "index"}
             # later reaper scans leave it alone

@@ -54,9 +54,9 @@ def test_quadrupole_equals_extrapolated_image_sum():
         Y, Z = np.meshgrid(ys, zs, indexing="ij")
         return np.sum(1 / np.sqrt((x[0] - c[0]) ** 2 + (x[1] - Y) ** 2 + (x[2] - Z) ** 2))
 
-    ours = sum(wi * total_green(x, ci, h, W, y0) for wi, ci in zip(w, cs))
-    b1 = sum(wi * brute(ci, 30, 300) for wi, ci in zip(w, cs))
-    b2 = sum(wi * brute(ci, 60, 600) for wi, ci in zip(w, cs))
+    ours = sum(wi * total_green(x, ci, h, W, y0) for wi, ci in zip(w, cs, strict=True))
+    b1 = sum(wi * brute(ci, 30, 300) for wi, ci in zip(w, cs, strict=True))
+    b2 = sum(wi * brute(ci, 60, 600) for wi, ci in zip(w, cs, strict=True))
     richardson = 2 * b2 - b1
     assert abs(b2 - ours) > 5 * abs(richardson - ours)  # the truncated sum is visibly worse
     assert ours == pytest.approx(richardson, abs=2e-5)
@@ -72,13 +72,15 @@ def test_closed_form_far_remainders_match_the_general_one():
         for x, c in [(np.array([150.0, 20, -5]), np.array([-10.0, -3, -12])),
                      (np.array([-120.0, 5, -1]), np.array([10.0, -20, -16]))]:
             v, d, ok = own_family_far(x, c, n, kind, h, W)
-            r = lambda cc: remainder_w(x, cc, kind, h, W, 0.0, ch, cw, 1, True)  # noqa: E731
+            def r(cc, x=x, kind=kind, h=h, W=W, ch=ch, cw=cw):
+                return remainder_w(x, cc, kind, h, W, 0.0, ch, cw, 1, True)
             assert ok and v == pytest.approx(r(c), abs=1e-12)
             assert d == pytest.approx((r(c + 1e-4 * n) - r(c - 1e-4 * n)) / 2e-4, rel=1e-6)
     kind, h, W, ch, cw = green_params(19.65, 600.0)
     x, c, y0 = np.array([40.0, 20, -5]), np.array([-10.0, -3, -12]), 150.0
     v, d, ok = wall_family_far(x, c, n, h, W, y0)
-    r = lambda cc: remainder_w(x, cc, kind, h, W, y0, ch, cw, 2, False)  # noqa: E731
+    def r(cc):
+        return remainder_w(x, cc, kind, h, W, y0, ch, cw, 2, False)
     assert ok and v == pytest.approx(r(c), abs=1e-12)
     assert d == pytest.approx((r(c + 1e-4 * n) - r(c - 1e-4 * n)) / 2e-4, rel=1e-6)
 

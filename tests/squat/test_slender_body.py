@@ -69,7 +69,8 @@ def test_open_water_asymmetric_against_cauchy_quadrature():
     def pv(x):  # PV int S'(xi)/(x - xi) dxi = -PV int S'(xi)/(xi - x)
         return -quad(dS, -L / 2, L / 2, weight="cauchy", wvar=x, limit=200)[0]
 
-    beam = lambda x: B0 * (1 - (2 * x / L) ** 2)
+    def beam(x):
+        return B0 * (1 - (2 * x / L) ** 2)
     k = -RHO * U**2 / (2 * math.pi * h * math.sqrt(1 - U**2 / (G * h)))
     f3 = k * quad(lambda x: beam(x) * pv(x), -L / 2, L / 2, limit=200)[0]
     f5 = k * quad(lambda x: x * beam(x) * pv(x), -L / 2, L / 2, limit=200)[0]
@@ -136,7 +137,7 @@ def test_wide_canal_tends_to_open_water():
     open_f3 = slender_body_forces(c, h).F3_N
     walls = [abs(slender_body_forces(c, h, W).F3_N - open_f3) / abs(open_f3) for W in (200.0, 1e3, 1e4, 1e5)]
     assert walls[0] > 1e-2
-    assert all(a > b for a, b in zip(walls, walls[1:]))
+    assert all(a > b for a, b in zip(walls, walls[1:], strict=False))
     assert walls[-1] < 1e-6
 
 

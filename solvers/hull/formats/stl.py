@@ -38,7 +38,8 @@ def parse_stl(data: bytes, name: str = "stl", field: str = "hull.mesh", max_face
         raise InputError(field, f"{name}: binary STL announces {count} facets, more than the limit {limit}")
     expected = 84 + 50 * count
     if len(data) < expected:
-        raise InputError(field, f"{name}: truncated binary STL: {count} facets announced need {expected} bytes, file has {len(data)}")
+        raise InputError(field, f"{name}: truncated binary STL: {count} facets announced need {expected} "
+                                f"bytes, file has {len(data)}")
     return _parse_binary(data[:expected], count, name, field, limit)
 
 
@@ -160,7 +161,7 @@ def write_stl(mesh: Mesh, path, binary: bool = True) -> Path:
         p.write_bytes(header + struct.pack("<I", len(tri)) + rec.tobytes())
     else:
         lines = [f"solid {mesh.name}"]
-        for nn, t in zip(n, tri):
+        for nn, t in zip(n, tri, strict=True):
             lines.append(f" facet normal {nn[0]:.7g} {nn[1]:.7g} {nn[2]:.7g}\n  outer loop")
             lines.extend(f"   vertex {a:.9g} {b:.9g} {c:.9g}" for a, b, c in t)
             lines.append("  endloop\n endfacet")

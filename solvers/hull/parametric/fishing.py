@@ -95,7 +95,8 @@ def validate(params: dict) -> FishingHullParams:
     T = number_at(params, "draft_m", FIELD, None, 0.1 * B, 0.8 * B)
     D = number_at(params, "depth_m", FIELD, None, T, 3.0 * T, lo_open=True)
     if D - T < 0.02 * T:
-        raise InputError(f"{FIELD}.depth_m", f"freeboard depth_m - draft_m must be at least 2% of the draught, got {D - T:g} m")
+        raise InputError(f"{FIELD}.depth_m", "freeboard depth_m - draft_m must be at least 2% of "
+                                             f"the draught, got {D - T:g} m")
     cb = number_at(params, "block_coefficient", FIELD, None, 0.30, 0.80)
     cwp = number_at(params, "waterplane_coefficient", FIELD, 0.80, 0.60, 0.95)
     cm = number_at(params, "midship_coefficient", FIELD, 0.86, 0.55, 0.97)
@@ -125,10 +126,12 @@ def validate(params: dict) -> FishingHullParams:
     # None = resolved in build() from the deck edge
     bxf = number_at(params, "bulwark_x_fore_m", FIELD, None if fcl > 0 else x_stem, -0.5 * L, x_stem, allow_none=True)
     if bh > 0 and bxf is not None and bxf - bxa < 0.05 * L:
-        raise InputError(f"{FIELD}.bulwark_x_fore_m", "bulwark must extend at least 5% of lpp_m forward of bulwark_x_aft_m")
+        raise InputError(f"{FIELD}.bulwark_x_fore_m", "bulwark must extend at least 5% of lpp_m "
+                                                      "forward of bulwark_x_aft_m")
     rule = params.get("freeing_port_rule", "fishing")
     if rule not in ("fishing", "load_line"):
-        raise InputError(f"{FIELD}.freeing_port_rule", f"must be 'fishing' (Torremolinos reg. II/12) or 'load_line' (ICLL reg. 24), got {rule!r}")
+        raise InputError(f"{FIELD}.freeing_port_rule", "must be 'fishing' (Torremolinos reg. II/12) or 'load_line' "
+                                                       f"(ICLL reg. 24), got {rule!r}")
     ports = params.get("freeing_ports", {})
     if ports is None:
         ports = {}
@@ -147,11 +150,13 @@ def validate(params: dict) -> FishingHullParams:
     if cwp <= 0.5 * bt + 0.5 * (1 - 0.5 * bt):
         raise InputError(f"{FIELD}.waterplane_coefficient", f"too small for transom_width_m: needs a waterline exponent >= 1 (C_wp > {0.5 * bt + 0.5 * (1 - 0.5 * bt):.3f})")
     if cb >= cm * cwp:
-        raise InputError(f"{FIELD}.block_coefficient", f"must be below midship_coefficient * waterplane_coefficient = {cm * cwp:.3f}")
+        raise InputError(f"{FIELD}.block_coefficient", "must be below midship_coefficient * "
+                                                       f"waterplane_coefficient = {cm * cwp:.3f}")
     p = _waterline_exponent(cwp, bt)
     b75 = 0.5 * B * (1 - 0.75 ** p)
     if b75 + flare >= 0.5 * B * (1 - 0.75 ** 40):
-        raise InputError(f"{FIELD}.bow_flare_m", f"too large: deck half-breadth at 0.375 L forward would exceed the half beam ({0.5 * B - b75:.3f} m available)")
+        raise InputError(f"{FIELD}.bow_flare_m", "too large: deck half-breadth at 0.375 L forward would exceed the "
+                                                 f"half beam ({0.5 * B - b75:.3f} m available)")
 
     return FishingHullParams(
         lpp_m=L, beam_m=B, draft_m=T, depth_m=D, block_coefficient=cb, waterplane_coefficient=cwp,
@@ -286,7 +291,9 @@ class FishingForm:
             return self._volume_lcb(nf, na)[0] - target
 
         def solve_same():
-            f = lambda n: vol_err(n, n)
+            def f(n):
+                return vol_err(n, n)
+
             if f(lo) < 0 or f(hi) > 0:
                 vmin, vmax = (self._volume_lcb(hi, hi)[0], self._volume_lcb(lo, lo)[0])
                 k = p.lpp_m * p.beam_m * p.draft_m
@@ -298,7 +305,9 @@ class FishingForm:
             return solve_same()
 
         def nf_for(na):
-            f = lambda nf: vol_err(nf, na)
+            def f(nf):
+                return vol_err(nf, na)
+
             if f(lo) < 0 or f(hi) > 0:
                 return None
             return brentq(f, lo, hi, xtol=1e-10)
@@ -314,13 +323,16 @@ class FishingForm:
             return solve_same()
         lcbs = np.array([q[2] for q in pts])
         if not (lcbs.min() <= p.lcb_m <= lcbs.max()):
-            raise InputError(f"{FIELD}.lcb_m", f"not attainable with this block coefficient and form: range [{lcbs.min():.3f}, {lcbs.max():.3f}] m from midship")
+            raise InputError(f"{FIELD}.lcb_m", "not attainable with this block coefficient and form: range "
+                                               f"[{lcbs.min():.3f}, {lcbs.max():.3f}] m from midship")
         i = int(np.argmin(np.abs(lcbs - p.lcb_m)))
         j = i + 1 if i + 1 < len(pts) and (lcbs[i] - p.lcb_m) * (lcbs[i + 1] - p.lcb_m) <= 0 else max(i - 1, 0)
         a, b = sorted((pts[i][0], pts[j][0]))
         if a == b:
             return pts[i][1], pts[i][0]
-        g = lambda na: self._volume_lcb(nf_for(na), na)[1] - p.lcb_m
+        def g(na):
+            return self._volume_lcb(nf_for(na), na)[1] - p.lcb_m
+
         na = brentq(g, a, b, xtol=1e-10)
         return nf_for(na), na
 
@@ -342,7 +354,8 @@ class FishingForm:
             "section_blend_exponent_fore": float(self.s_fore),
             "section_blend_exponent_aft": float(self.s_aft),
             "deadrise_midship_deg": float(math.degrees(math.atan(p.draft_m / (self.n_mid * self.half_beam_m)))),
-            "entrance_half_angle_deg": float(math.degrees(math.atan(self.half_beam_m * self.wl_exponent / (0.5 * p.lpp_m)))),
+            "entrance_half_angle_deg": float(math.degrees(math.atan(self.half_beam_m * self.wl_exponent
+                                                                    / (0.5 * p.lpp_m)))),
         }
 
     # --- sections ---------------------------------------------------------------------
@@ -431,7 +444,7 @@ def _hull_mesh(form: FishingForm, name: str) -> tuple[Mesh, np.ndarray, np.ndarr
     rings = [form.port_ring(x0, p.n_below, p.n_above, p.n_deck) for x0 in x0s]
     m = len(rings[0])
     verts = []
-    for x0, ring in zip(x0s, rings):
+    for x0, ring in zip(x0s, rings, strict=True):
         x = x0 + form.rake_shift_m(x0, ring[:, 1])
         verts.append(np.column_stack([x, ring[:, 0], ring[:, 1]]))
     V = np.vstack(verts)  # index (station k, point j) -> k*m + j
@@ -474,7 +487,8 @@ def _hull_mesh(form: FishingForm, name: str) -> tuple[Mesh, np.ndarray, np.ndarr
 
 
 # --- freeing ports ---------------------------------------------------------------------
-def required_freeing_port_area_m2(bulwark_length_m: float, lpp_m: float, bulwark_height_m: float, rule: str = "fishing") -> float:
+def required_freeing_port_area_m2(bulwark_length_m: float, lpp_m: float, bulwark_height_m: float,
+                                  rule: str = "fishing") -> float:
     """Minimum freeing-port area on EACH side for one well, m^2.
 
     ``rule="fishing"``: A = K l, K = 0.07 for L >= 24 m, 0.035 for L <= 12 m,
@@ -486,19 +500,19 @@ def required_freeing_port_area_m2(bulwark_length_m: float, lpp_m: float, bulwark
     shrink by the same rate per 0.1 m (0.9 - h) (the reduction is applied).
     Standard (or greater) sheer is assumed (ICLL adds up to 50% with no sheer).
     """
-    l = min(float(bulwark_length_m), 0.7 * float(lpp_m))
+    well_m = min(float(bulwark_length_m), 0.7 * float(lpp_m))
     if rule == "fishing":
         k = float(np.interp(lpp_m, [12.0, 24.0], [0.035, 0.07]))
-        a = k * l
+        a = k * well_m
     elif rule == "load_line":
-        a = 0.7 + 0.035 * l if l <= 20.0 else 0.07 * l
+        a = 0.7 + 0.035 * well_m if well_m <= 20.0 else 0.07 * well_m
     else:
         raise InputError(f"{FIELD}.freeing_port_rule", f"unknown rule {rule!r}")
     h = float(bulwark_height_m)
     if h > 1.2:
-        a += 0.004 * l * (h - 1.2) / 0.1
+        a += 0.004 * well_m * (h - 1.2) / 0.1
     elif h < 0.9:
-        a -= 0.004 * l * (0.9 - h) / 0.1
+        a -= 0.004 * well_m * (0.9 - h) / 0.1
     return max(a, 0.0)
 
 
@@ -523,19 +537,19 @@ def layout_ports(lay: dict, x_aft_m: float, x_fore_m: float, bulwark_height_m: f
         n = integer(f"{pre}.count_per_side", lay["count_per_side"], 1, 50, int_only=True)
     else:
         n = max(1, math.ceil(required / (lp * h) - 1e-9))
-    l = x_fore_m - x_aft_m
-    if n * lp > 0.8 * l:
-        raise InputError(pre, f"{n} ports of {lp:g} m do not fit in 80% of the {l:.2f} m bulwark")
+    bulwark_m = x_fore_m - x_aft_m
+    if n * lp > 0.8 * bulwark_m:
+        raise InputError(pre, f"{n} ports of {lp:g} m do not fit in 80% of the {bulwark_m:.2f} m bulwark")
     # lowest point of the deck at side within the well
     xs = np.linspace(x_aft_m, x_fore_m, 401)
     zs = np.interp(xs, deck_edge[:, 0], deck_edge[:, 2])
     x_low = float(xs[np.argmin(zs)])
     # central half of the well around x_low (clipped inside the well)
-    c0 = min(max(x_low - 0.25 * l, x_aft_m), x_fore_m - 0.5 * l)
-    c1 = c0 + 0.5 * l
+    c0 = min(max(x_low - 0.25 * bulwark_m, x_aft_m), x_fore_m - 0.5 * bulwark_m)
+    c1 = c0 + 0.5 * bulwark_m
     n_c = min(n, math.ceil(2 * n / 3))
     n_rest = n - n_c
-    n_aft = int(round(n_rest * (c0 - x_aft_m) / max(l - 0.5 * l, 1e-9)))
+    n_aft = int(round(n_rest * (c0 - x_aft_m) / max(bulwark_m - 0.5 * bulwark_m, 1e-9)))
     n_fore = n_rest - n_aft
     centres = []
 
@@ -559,7 +573,8 @@ def _explicit_ports(p: FishingHullParams) -> list[FreeingPort]:
                           f"{FIELD}.freeing_ports")
 
 
-def explicit_ports(items: list, x_aft_m: float, x_fore_m: float, bulwark_height_m: float, pre: str) -> list[FreeingPort]:
+def explicit_ports(items: list, x_aft_m: float, x_fore_m: float, bulwark_height_m: float,
+                   pre: str) -> list[FreeingPort]:
     """Freeing ports given one by one ``{x_m, length_m, height_m, side, sill_m}``, checked against the well."""
     ports = []
     bh = bulwark_height_m
@@ -582,7 +597,7 @@ def explicit_ports(items: list, x_aft_m: float, x_fore_m: float, bulwark_height_
         ports.append(FreeingPort(x_m=x, length_m=lp, height_m=h, side=side, sill_m=sill))
     for side in ("port", "starboard"):
         s = sorted((q for q in ports if q.side == side), key=lambda q: q.x_m)
-        for a, b in zip(s, s[1:]):
+        for a, b in zip(s, s[1:], strict=False):
             if a.x_m + 0.5 * a.length_m > b.x_m - 0.5 * b.length_m + 1e-9:
                 raise InputError(pre, f"{side} ports at x = {a.x_m:g} and {b.x_m:g} m overlap")
     return ports
@@ -614,7 +629,8 @@ def build(params: dict) -> HullGeometry:
         if p.bulwark_x_fore_m is None:
             p = replace(p, bulwark_x_fore_m=x_break_deck)
         if p.bulwark_height_m > 0 and p.bulwark_x_fore_m - p.bulwark_x_aft_m < 0.05 * p.lpp_m:
-            raise InputError(f"{FIELD}.bulwark_x_fore_m", "bulwark must extend at least 5% of lpp_m forward of bulwark_x_aft_m")
+            raise InputError(f"{FIELD}.bulwark_x_fore_m", "bulwark must extend at least 5% of lpp_m "
+                                                          "forward of bulwark_x_aft_m")
         form.p = p
     mesh, deck_edge, deck_panels = _hull_mesh(form, p.name)
     meta = {"family": "fishing", "params": asdict(p), "form": form.hydrostatics_summary(),
@@ -629,7 +645,8 @@ def build(params: dict) -> HullGeometry:
             np.interp(xs, deck_edge[:, 0], deck_edge[:, 1]),
             np.interp(xs, deck_edge[:, 0], deck_edge[:, 2]) + p.bulwark_height_m,
         ])
-        bulwark = Bulwark(height_m=p.bulwark_height_m, x_aft_m=p.bulwark_x_aft_m, x_fore_m=p.bulwark_x_fore_m, top_m=top)
+        bulwark = Bulwark(height_m=p.bulwark_height_m, x_aft_m=p.bulwark_x_aft_m, x_fore_m=p.bulwark_x_fore_m,
+                          top_m=top)
         required = required_freeing_port_area_m2(bulwark.length_m, p.lpp_m, p.bulwark_height_m, p.freeing_port_rule)
         if isinstance(p.freeing_ports, list):
             ports = _explicit_ports(p)
