@@ -3,7 +3,7 @@
     OMP_NUM_THREADS=1 FAIRWAY_HULL_DATA=/work/shared/hulls python benchmarks/squat_lifting.py [--mesh medium] [--drift-deg 0]
 
 A 4-offset study (DTC, the seed canal 600 m x 19.65 m, offsets 0/75/150/225
-m) by :func:`solvers.squat.lifting.run_lifting_study` with the wake at the
+m) by :func:`solvers.squat.study.run_lifting_study` with the wake at the
 default mesh, against :func:`solvers.squat.run_squat_study` (target: the
 lifting study within 3x the double-body one). The mega-jumbo seed ship has
 no thin trailing edge (the lifting solver refuses it), so the DTC stands in.
@@ -40,7 +40,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
 
     from solvers.squat import run_squat_study
-    from solvers.squat.lifting import run_lifting_study
+    from solvers.squat.study import run_lifting_study
 
     vessel, gm = "dtc", 5.0  # GM only sets the heel, not the forces
     canal = {"width_m": 600.0, "depth_m": 19.65}

@@ -239,7 +239,7 @@ def main() -> int:
     lines += ["", "Positive Y towards the nearer (port) bank, positive N bow to port (towards the bank).", ""]
 
     # 5. static drift in shallow water with the cross-flow drag
-    from solvers.squat.lifting import run_lifting_study
+    from solvers.squat.study import run_lifting_study
     lines += ["## 4. Static drift in shallow water: potential lift and cross-flow drag (predictions)", "",
               "DTC (full scale) on the centre line of a 1000 m wide canal at F_nh = 0.3, medium panels. The potential "
               "part (pressure integral with the Kutta wake) and the cross-flow drag (`solvers/squat/cross_flow.py`: "

@@ -43,7 +43,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from ..constants import G_M_S2, RHO_SEA_WATER_KG_M3
+from ..constants import RHO_SEA_WATER_KG_M3
 from ..errors import InputError, require_finite, require_positive_finite
 from ..hull.mesh import Mesh
 from ..hull.panelling import MESH_DENSITIES, panel_wetted_hull
@@ -471,18 +471,6 @@ def nondimensional(forces: np.ndarray, speed_m_s: float, lpp_m: float, draft_m: 
     """(Y', N') = (F2 / (0.5 rho U^2 L T), F6 / (0.5 rho U^2 L^2 T))."""
     q = 0.5 * rho_kg_m3 * speed_m_s**2 * lpp_m * draft_m
     return float(forces[1] / q), float(forces[5] / (q * lpp_m))
-
-
-def run_lifting_study(vessel, canal, offsets_m, drift_deg: float = 0.0, speed_m_s: float = 1.0, gm_m=None,
-                      required_ukc_m=None, mesh: str = "medium", wake_length_lpp: float = WAKE_LENGTH_LPP,
-                      progress=None, *, rho_kg_m3: float = RHO_SEA_WATER_KG_M3, g_m_s2: float | None = None) -> dict:
-    """:func:`solvers.squat.study.run_squat_study` with ``method="lifting"``:
-    squat, side force and yaw moment with the Kutta wake at ``drift_deg``."""
-    from .study import run_squat_study  # noqa: PLC0415 import cycle: solvers.squat.study imports solvers.squat.lifting
-
-    return run_squat_study(vessel, canal, offsets_m, speed_m_s, gm_m, required_ukc_m, mesh, progress,
-                           rho_kg_m3=rho_kg_m3, g_m_s2=G_M_S2 if g_m_s2 is None else g_m_s2, method="lifting",
-                           drift_deg=drift_deg, wake_length_lpp=wake_length_lpp)
 
 
 def check_drift(drift_deg, wake_length_lpp) -> tuple[float, float]:

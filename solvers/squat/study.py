@@ -194,6 +194,16 @@ def run_squat_study(vessel, canal, offsets_m, speed_m_s=1.0, gm_m=None, required
     return out
 
 
+def run_lifting_study(vessel, canal, offsets_m, drift_deg: float = 0.0, speed_m_s: float = 1.0, gm_m=None,
+                      required_ukc_m=None, mesh: str = "medium", wake_length_lpp: float = WAKE_LENGTH_LPP,
+                      progress=None, *, rho_kg_m3: float = RHO_SEA_WATER_KG_M3, g_m_s2: float | None = None) -> dict:
+    """:func:`solvers.squat.study.run_squat_study` with ``method="lifting"``:
+    squat, side force and yaw moment with the Kutta wake at ``drift_deg``."""
+    return run_squat_study(vessel, canal, offsets_m, speed_m_s, gm_m, required_ukc_m, mesh, progress,
+                           rho_kg_m3=rho_kg_m3, g_m_s2=G_M_S2 if g_m_s2 is None else g_m_s2, method="lifting",
+                           drift_deg=drift_deg, wake_length_lpp=wake_length_lpp)
+
+
 def _bed_depth(canal, y: float, beam_m: float) -> float:
     """Water depth under the hull (m): the shallowest bed point under its beam."""
     if isinstance(canal, RectangularCanal):

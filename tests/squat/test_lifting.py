@@ -130,7 +130,7 @@ def wigley_vessel():
 
 def test_lifting_study_reports_nondimensional_forces_and_keeps_the_double_body_at_zero_drift(wigley_vessel):
     from solvers.squat import run_squat_study
-    from solvers.squat.lifting import run_lifting_study
+    from solvers.squat.study import run_lifting_study
 
     canal = {"width_m": 6.0, "depth_m": 1.0}
     plain = run_squat_study(wigley_vessel, canal, [0.0], speed_m_s=1.5, mesh="coarse")["results"][0]
@@ -148,7 +148,7 @@ def test_lifting_study_reports_nondimensional_forces_and_keeps_the_double_body_a
 
 
 def test_lifting_study_refuses_drift_out_of_range_and_a_hull_turned_into_the_wall(wigley_vessel):
-    from solvers.squat.lifting import run_lifting_study
+    from solvers.squat.study import run_lifting_study
 
     with pytest.raises(InputError) as e:
         run_lifting_study(wigley_vessel, {"width_m": 6.0, "depth_m": 1.0}, [0.0], 20.0, mesh="coarse")
