@@ -10,8 +10,8 @@ import os
 import pytest
 from fastapi.testclient import TestClient
 
-from app.main import create_app
 from app.core.settings import Settings
+from app.main import create_app
 from tests.conftest import require
 from tests.service._api_support import service  # noqa: F401  (fixture)
 

@@ -69,11 +69,11 @@ def make_service(home: Path, monkeypatch, database_url: str | None = None, templ
     (already migrated by the caller)."""
     from fastapi.testclient import TestClient
 
-    from app.core import vessels
     from app.auth import create_key
+    from app.core import vessels
     from app.core.db import dispose_all, session_scope
-    from app.main import create_app
     from app.core.settings import Settings
+    from app.main import create_app
 
     home.mkdir(parents=True, exist_ok=True)
     if database_url is None:

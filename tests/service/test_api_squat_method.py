@@ -7,8 +7,8 @@ from __future__ import annotations
 import pytest
 
 from app.core import jobs, vessels
-from app.schemas.squat import SquatStudyRequest
 from app.core.settings import Settings
+from app.schemas.squat import SquatStudyRequest
 from tests.service import _api_support
 from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
 

@@ -9,8 +9,8 @@ from alembic.migration import MigrationContext
 from sqlalchemy import inspect, text
 
 from app.core.db import make_engine
-from app.migrate import current_heads, upgrade
 from app.core.models import Base
+from app.migrate import current_heads, upgrade
 from tests.conftest import require
 
 
