@@ -8,8 +8,7 @@ from urllib.parse import urlparse
 
 import pytest
 
-from tests.browser.test_dashboard import ARTIFACTS, browser, new_page, serve_embedded  # noqa: F401  (fixture)
-from tests.service._api_support import service  # noqa: F401  (fixture)
+from tests.browser.test_dashboard import ARTIFACTS, new_page, serve_embedded
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(300)]
 

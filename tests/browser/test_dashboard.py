@@ -20,7 +20,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.conftest import ROOT, require
+from tests.conftest import ROOT
 from tests.service._service_procs import Api, Proc, create_key, free_port, service_env
 
 #: Debian's chromium; FAIRWAY_TEST_CHROMIUM names another build
@@ -30,21 +30,6 @@ CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic"
 ARTIFACTS = ROOT / "test-artifacts"
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(300)]
-
-
-@pytest.fixture
-def browser():
-    require(Path(CHROMIUM).is_file(), f"Chromium not installed at {CHROMIUM} (apt-get install chromium)")
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        require(False, "the playwright Python package is not installed (pip install -e '.[test]')")
-    with sync_playwright() as pw:
-        b = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS, headless=True)
-        try:
-            yield b
-        finally:
-            b.close()
 
 
 @contextlib.contextmanager
@@ -60,12 +45,6 @@ def serve_embedded(tmp_path, hull_data_dir, workers: int):
         yield api, key, serve
     finally:
         serve.stop()
-
-
-@pytest.fixture
-def served(tmp_path, hull_data_dir):
-    with serve_embedded(tmp_path, hull_data_dir, workers=1) as s:
-        yield s
 
 
 def new_page(browser, height: int = 900):

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.browser.test_dashboard import ARTIFACTS, browser, new_page, served, sign_in  # noqa: F401  (fixtures)
+from tests.browser.test_dashboard import ARTIFACTS, new_page, sign_in
 from tests.service.test_transit_api import plan
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(400)]

@@ -14,7 +14,7 @@ import httpx
 import pytest
 
 from tests.browser.test_api_docs import offline
-from tests.browser.test_dashboard import ARTIFACTS, TINY_CAMPAIGN, browser, new_page, sign_in, wait_for_success  # noqa: F401  (fixture)
+from tests.browser.test_dashboard import ARTIFACTS, TINY_CAMPAIGN, new_page, sign_in, wait_for_success
 from tests.conftest import ROOT
 from tests.service._service_procs import Api, Proc, free_port
 
