@@ -12,9 +12,6 @@ import tempfile
 import time
 from pathlib import Path
 
-import pytest
-
-from tests.conftest import require
 from tests.service._service_procs import free_port
 
 
@@ -46,25 +43,6 @@ class PrivatePostgres:
         shutil.rmtree(self.data, ignore_errors=True)
 
 
-@pytest.fixture
-def postgres():
-    pg = PrivatePostgres()
-    can = pg.bin is not None and os.geteuid() == 0 and shutil.which("su") is not None
-    try:
-        import pwd
-
-        pwd.getpwnam("postgres")
-    except (ImportError, KeyError):
-        can = False
-    require(can, "PostgreSQL binaries and a postgres user (run as root) for a private cluster")
-    pg.init()
-    pg.start()
-    try:
-        yield pg
-    finally:
-        pg.stop()
-
-
 class PrivateRedis:
     """``redis-server`` without persistence: a restart loses every message, the worst case."""
 
@@ -93,14 +71,3 @@ class PrivateRedis:
         if self.proc is not None and self.proc.poll() is None:
             os.killpg(self.proc.pid, signal.SIGKILL)
             self.proc.wait(10)
-
-
-@pytest.fixture
-def redis_server():
-    require(shutil.which("redis-server") is not None, "redis-server for a private Redis")
-    r = PrivateRedis()
-    r.start()
-    try:
-        yield r
-    finally:
-        r.kill()

@@ -17,7 +17,6 @@ import httpx
 import pytest
 
 from app.migrate import upgrade
-from tests.hardening._servers import postgres, redis_server  # noqa: F401  (fixtures)
 from tests.service._service_procs import (
     TERMINAL,
     Api,

@@ -14,7 +14,6 @@ import time
 import pytest
 
 from app.migrate import upgrade
-from tests.hardening._servers import postgres  # noqa: F401  (fixture)
 from tests.service._api_support import assert_problem, make_service, study
 
 pytestmark = [pytest.mark.slow, pytest.mark.integration]
