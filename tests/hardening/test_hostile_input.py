@@ -11,7 +11,8 @@ import time
 import pytest
 
 from solvers.errors import InputError
-from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem, study
+from tests.service.test_workers import new_job, row
 
 pytestmark = pytest.mark.slow
 
@@ -339,8 +340,6 @@ def test_physical_bounds_are_in_the_openapi_schema(service):
 
     assert str(int(MAX_CANAL_WIDTH_M)) in text and str(int(MAX_CANAL_DEPTH_M)) in text
 
-
-from tests.service.test_workers import db, new_job, row, settings  # noqa: E402,F401  (fixtures)
 
 SQUAT_REQUEST = {"vessel": "mega-jumbo", "vessel_ref": {"catalogue": "mega-jumbo"},
                  "canal": {"width_m": 600.0, "depth_m": 19.65, "points_y_z_m": None},

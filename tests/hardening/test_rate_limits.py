@@ -13,7 +13,6 @@ from fastapi.testclient import TestClient
 from app.core.settings import Settings
 from app.main import create_app
 from tests.conftest import require
-from tests.service._api_support import service  # noqa: F401  (fixture)
 
 pytestmark = pytest.mark.slow
 

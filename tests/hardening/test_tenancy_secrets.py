@@ -13,7 +13,7 @@ from sqlalchemy import update
 from app.core.db import session_scope
 from app.core.models import Job
 from tests.hardening.test_solver_properties import MEGA_JUMBO
-from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem, study
 
 pytestmark = pytest.mark.slow
 

@@ -8,17 +8,12 @@ from sqlalchemy import update
 from app.core.db import session_scope
 from app.core.models import CampaignCell, CampaignRealisation, Job, PlotDatum, utcnow
 from tests.plots._campaign import BODY, WET_CELL, tiny_campaign
-from tests.service._api_support import assert_problem, service  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem
 
 pytestmark = pytest.mark.slow
 
 PATH = "/v1/seakeeping-campaigns"
 FIGURES = ("cells/{cell}/plots/time-history", "cells/{cell}/plots/weibull", "plots/table1", "plots/polar")
-
-
-@pytest.fixture
-def svc(service, hull_data_dir):  # load_campaign loads the real vessel
-    return service
 
 
 def submit(svc) -> str:

@@ -21,7 +21,7 @@ from app.plots.squat import (
 from solvers.errors import InputError
 from tests.plots._study import free_surface_study
 from tests.plots._study import study as double_body_study
-from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem, study
 
 OFFSETS = [150.0, 0.0, 75.0]
 

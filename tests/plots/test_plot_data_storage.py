@@ -9,9 +9,14 @@ from sqlalchemy import select
 
 from app.core.models import CampaignRealisation, Job, PlotDatum
 from app.plots.squat import pressure_data
-from tests.service.test_campaign_workers import db, running_campaign, task  # noqa: F401  (fixture)
+from tests.service.test_campaign_workers import running_campaign, task
 
 pytestmark = pytest.mark.slow
+
+
+@pytest.fixture
+def db(campaign_db):  # the campaign tasks' database (tests/conftest.py), as in test_campaign_workers.py
+    return campaign_db
 
 
 def plot_rows(db, job_id) -> dict[str, dict]:

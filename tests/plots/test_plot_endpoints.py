@@ -12,7 +12,7 @@ from sqlalchemy import update
 from app.core.db import session_scope
 from app.core.models import Job, SquatOffsetResult, utcnow
 from tests.plots._study import study as synthetic_study
-from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem, study
 
 OFFSETS = [150.0, 0.0, 75.0]
 

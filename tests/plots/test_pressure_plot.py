@@ -15,7 +15,7 @@ from app.plots.squat import CP_PERCENTILES, FAIRWAY, pressure_data
 from solvers.errors import InputError
 from tests.plots._study import study as synthetic_study
 from tests.plots.test_plot_endpoints import OFFSETS, succeeded_study
-from tests.service._api_support import assert_problem, service  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem
 
 
 @functools.lru_cache(maxsize=1)

@@ -10,8 +10,6 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import pytest
-
 _TEMPLATE: dict[str, Path] = {}
 
 
@@ -101,12 +99,6 @@ def make_service(home: Path, monkeypatch, database_url: str | None = None, templ
             yield Service(client, settings, fake, keys)
     finally:
         dispose_all()
-
-
-@pytest.fixture
-def service(tmp_path, tmp_path_factory, monkeypatch):
-    with make_service(tmp_path / "home", monkeypatch, template=_template_db(tmp_path_factory)) as svc:
-        yield svc
 
 
 def study(**over) -> dict:

@@ -7,7 +7,7 @@ from sqlalchemy import update
 
 from app.core.db import session_scope
 from app.core.models import Job, SquatOffsetResult, utcnow
-from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem, study
 
 
 def post_study(service, org="alpha", headers=None, **over):

@@ -5,39 +5,11 @@ Needs ``FAIRWAY_TEST_DATABASE_URL`` (skipped locally without it, required when C
 Each test runs in its own schema, dropped afterwards."""
 from __future__ import annotations
 
-import os
-import uuid
-
 import pytest
-from sqlalchemy import text
 
-from app.core.db import make_engine
-from app.migrate import upgrade
-from tests.conftest import require
 from tests.service import test_api
-from tests.service._api_support import make_service
 
 pytestmark = pytest.mark.integration
-
-
-@pytest.fixture
-def pg_service(tmp_path, monkeypatch):
-    url = os.environ.get("FAIRWAY_TEST_DATABASE_URL", "")
-    require(url.startswith("postgresql"), "FAIRWAY_TEST_DATABASE_URL (PostgreSQL) not set")
-    schema = f"fw_api_{uuid.uuid4().hex[:12]}"
-    admin = make_engine(url)
-    with admin.begin() as conn:
-        conn.execute(text(f"CREATE SCHEMA {schema}"))
-    sep = "&" if "?" in url else "?"
-    schema_url = f"{url}{sep}options=-csearch_path%3D{schema}"
-    try:
-        upgrade(schema_url)
-        with make_service(tmp_path / "home", monkeypatch, database_url=schema_url) as svc:
-            yield svc
-    finally:
-        with admin.begin() as conn:
-            conn.execute(text(f"DROP SCHEMA IF EXISTS {schema} CASCADE"))
-        admin.dispose()
 
 
 @pytest.mark.parametrize(

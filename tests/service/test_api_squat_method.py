@@ -10,7 +10,7 @@ from app.core import jobs, vessels
 from app.core.settings import Settings
 from app.schemas.squat import SquatStudyRequest
 from tests.service import _api_support
-from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem, study
 
 #: the smallest grid the brief's tests use: seconds per offset on the coarse mesh
 SMALL_GRID = {"cells_per_lpp": 40, "cells_per_beam": 6, "truncation_lpp": 3}

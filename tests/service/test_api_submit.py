@@ -11,7 +11,7 @@ from app.cli import CLIError
 from app.cli.submit import ProgressBar, read_requests, run
 from app.core.db import session_scope
 from app.core.models import Job, SquatOffsetResult, utcnow
-from tests.service._api_support import service, study  # noqa: F401  (fixture)
+from tests.service._api_support import study
 
 
 def fake_worker(settings, fail_offset: float):

@@ -9,7 +9,7 @@ import pytest
 
 from app.core import vessels
 from tests.service import _api_support
-from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem, study
 
 L, B, D, T = 100.0, 20.0, 10.0, 5.0
 BARGE = {"name": "barge", "lpp_m": L, "beam_m": B, "draft_m": T, "depth_m": D,

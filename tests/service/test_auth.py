@@ -8,7 +8,7 @@ from sqlalchemy import select
 from app.auth import create_key, revoke_key, verify_key
 from app.core.db import session_scope
 from app.core.models import ApiKey
-from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem, study
 
 
 def test_missing_and_wrong_key_are_401_problems(service):

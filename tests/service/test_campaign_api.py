@@ -7,7 +7,7 @@ from sqlalchemy import func, select, update
 
 from app.core.db import session_scope
 from app.core.models import CampaignCell, Job
-from tests.service._api_support import assert_problem, service  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem
 
 PATH = "/v1/seakeeping-campaigns"
 
@@ -21,11 +21,6 @@ def campaign(**over) -> dict:
             "criteria": {"roll_limit_deg": 30, "capsize_probability_limit": 0.5}}
     body.update(over)
     return body
-
-
-@pytest.fixture
-def svc(service, hull_data_dir):  # load_campaign loads the real vessel
-    return service
 
 
 def post(svc, body, org="alpha", **headers):

@@ -13,8 +13,7 @@ from sqlalchemy import update
 from app.core.db import session_scope
 from app.core.models import CampaignCell, Job
 from solvers.stats.campaign import summarise_cell
-from tests.service._api_support import service  # noqa: F401  (fixture)
-from tests.service.test_campaign_api import PATH, campaign, post, svc  # noqa: F401  (fixture)
+from tests.service.test_campaign_api import PATH, campaign, post
 from tests.stats.test_campaign import crit
 from tests.stats.test_campaign_capacity import heavy_records
 

@@ -10,8 +10,8 @@ from sqlalchemy import update
 
 from app.core.db import session_scope
 from app.core.models import CampaignCell, Job
-from tests.service._api_support import assert_problem, service  # noqa: F401  (fixture)
-from tests.service.test_campaign_api import PATH, campaign, post, svc  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem
+from tests.service.test_campaign_api import PATH, campaign, post
 
 LIMITS = {
     "limits": [

@@ -7,7 +7,6 @@ from __future__ import annotations
 import pytest
 from sqlalchemy import select, update
 
-from app.core.db import database, dispose_all
 from app.core.models import CampaignRealisation, Job, Organisation, utcnow
 from solvers.errors import InputError
 from solvers.seakeeping.version import engine_version
@@ -19,18 +18,8 @@ ENGINE = engine_version()
 
 
 @pytest.fixture
-def db(tmp_path, monkeypatch, hull_data_dir):
-    from app.migrate import upgrade
-    from workers.config import load_worker_settings
-
-    for k in ("FAIRWAY_DATABASE_URL", "FAIRWAY_BROKER_URL"):
-        monkeypatch.delenv(k, raising=False)
-    monkeypatch.setenv("FAIRWAY_HOME", str(tmp_path))
-    settings = load_worker_settings()
-    upgrade(settings.database_url_resolved)
-    seakeeping._CAMPAIGNS.clear()
-    yield database(settings)
-    dispose_all()
+def db(campaign_db):
+    return campaign_db
 
 
 @pytest.fixture

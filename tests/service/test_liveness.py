@@ -9,7 +9,7 @@ from sqlalchemy import update
 
 from app.core.census import census
 from app.core.models import WorkerProcess, utcnow
-from tests.service.test_workers import age, db, new_job, row, settings  # noqa: F401  (fixtures)
+from tests.service.test_workers import age, new_job, row
 from workers import liveness
 from workers.jobstate import claim, requeue_stale
 from workers.runner import DETACHED, run_job

@@ -13,8 +13,7 @@ from sqlalchemy import event
 from app.auth import revoke_key
 from app.core.db import session_scope
 from app.core.models import ApiKey, Job, SquatOffsetResult, utcnow
-from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
-from tests.service.test_api_postgres import pg_service  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem, study
 
 
 class Statements:

@@ -12,7 +12,7 @@ from sqlalchemy import func, select, update
 from app.core import transits
 from app.core.db import session_scope
 from app.core.models import Job, PlotDatum, TransitDeparture
-from tests.service._api_support import assert_problem, service  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem
 from tests.transit._cases import T0, hours, series_tide
 
 PATH = "/v1/transit-plans"
@@ -42,11 +42,6 @@ def with_leg(i: int, **over) -> dict:
     d = plan()
     d["route"][i].update(over)
     return d
-
-
-@pytest.fixture
-def svc(service, hull_data_dir):  # load_transit loads the real vessel
-    return service
 
 
 def post(svc, body, org="alpha", **headers):

@@ -13,8 +13,8 @@ from app.cli import CLIError
 from app.cli.submit import ProgressBar, key_results, read_requests, run
 from app.core.db import session_scope
 from app.core.models import Job, utcnow
-from tests.service._api_support import service, study  # noqa: F401  (fixture)
-from tests.service.test_transit_api import plan, svc  # noqa: F401  (fixture)
+from tests.service._api_support import study
+from tests.service.test_transit_api import plan
 
 WINDOWS = [{"open_utc": "2027-03-01T00:40:00Z", "close_utc": "2027-03-01T06:40:00Z"}]
 

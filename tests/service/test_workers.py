@@ -8,27 +8,9 @@ from datetime import timedelta
 import pytest
 from sqlalchemy import func, select, update
 
-from app.core.db import database, dispose_all
 from app.core.models import Job, Organisation, SquatOffsetResult, utcnow
 from workers import jobstate
-from workers.config import WorkerSettings
 from workers.jobstate import JobCancelled, LeaseLost, claim
-
-
-@pytest.fixture
-def settings(tmp_path):
-    from app.migrate import upgrade
-
-    s = WorkerSettings(home=tmp_path, heartbeat_timeout_s=10, heartbeat_interval_s=1,
-                       reaper_interval_s=1, queued_timeout_s=30)
-    upgrade(s.database_url_resolved)
-    yield s
-    dispose_all()
-
-
-@pytest.fixture
-def db(settings):
-    return database(settings)
 
 
 def new_job(db, **values) -> str:
