@@ -287,7 +287,8 @@ def clean_mesh(mesh: Mesh, report: MeshReport | None = None, *, mirror_half: boo
     if zero.any():
         # needle facets (distinct but collinear vertices) may be what keeps the surface closed:
         # drop them only if that opens no hole
-        if len(edge_stats(m.extract(~(degenerate | zero)))["open_edges"]) <= len(edge_stats(m.extract(~degenerate))["open_edges"]):
+        if (len(edge_stats(m.extract(~(degenerate | zero)))["open_edges"])
+                <= len(edge_stats(m.extract(~degenerate))["open_edges"])):
             degenerate |= zero
         else:
             r.say(f"kept {int(zero.sum())} zero-area facets (collinear vertices) that close the surface")

@@ -148,7 +148,8 @@ def validate(params: dict) -> FishingHullParams:
         raise InputError(f"{FIELD}.run_length_m", "run_length_m + forefoot_length_m must not exceed 0.9 lpp_m")
     bt = 0.5 * tw / (0.5 * B)
     if cwp <= 0.5 * bt + 0.5 * (1 - 0.5 * bt):
-        raise InputError(f"{FIELD}.waterplane_coefficient", f"too small for transom_width_m: needs a waterline exponent >= 1 (C_wp > {0.5 * bt + 0.5 * (1 - 0.5 * bt):.3f})")
+        raise InputError(f"{FIELD}.waterplane_coefficient", "too small for transom_width_m: needs a waterline "
+                         f"exponent >= 1 (C_wp > {0.5 * bt + 0.5 * (1 - 0.5 * bt):.3f})")
     if cb >= cm * cwp:
         raise InputError(f"{FIELD}.block_coefficient", "must be below midship_coefficient * "
                                                        f"waterplane_coefficient = {cm * cwp:.3f}")
@@ -297,7 +298,8 @@ class FishingForm:
             if f(lo) < 0 or f(hi) > 0:
                 vmin, vmax = (self._volume_lcb(hi, hi)[0], self._volume_lcb(lo, lo)[0])
                 k = p.lpp_m * p.beam_m * p.draft_m
-                raise InputError(f"{FIELD}.block_coefficient", f"not attainable with this waterplane, midship section and keel profile: range [{vmin / k:.3f}, {vmax / k:.3f}]")
+                raise InputError(f"{FIELD}.block_coefficient", "not attainable with this waterplane, midship "
+                                 f"section and keel profile: range [{vmin / k:.3f}, {vmax / k:.3f}]")
             n = brentq(f, lo, hi, xtol=1e-10)
             return n, n
 
