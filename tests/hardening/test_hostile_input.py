@@ -221,7 +221,8 @@ def test_ascii_stl_bombs_are_refused_in_bounded_memory_and_time(name):
     elapsed = time.perf_counter() - t0
     assert isinstance(err, InputError), repr(err)
     assert err.field == "hull.mesh" and err.rule
-    assert peak < STL_REFUSAL_PEAK_BYTES, f"{peak / 2**20:.0f} MiB allocated to refuse a {len(data) / 2**20:.0f} MiB file"
+    assert peak < STL_REFUSAL_PEAK_BYTES, \
+        f"{peak / 2**20:.0f} MiB allocated to refuse a {len(data) / 2**20:.0f} MiB file"
     assert elapsed < BOUND_S
 
 

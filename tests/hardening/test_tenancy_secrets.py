@@ -48,7 +48,8 @@ def _id_for(path: str, param: str, ids: dict[str, str]) -> str | None:
     if param == "batch_id":
         return ids["batch"]
     if param == "job_id":
-        return ids["seakeeping"] if "seakeeping" in path else ids["transit"] if "transit-plans" in path else ids["squat"]
+        return (ids["seakeeping"] if "seakeeping" in path
+                else ids["transit"] if "transit-plans" in path else ids["squat"])
     return None
 
 

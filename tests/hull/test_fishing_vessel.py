@@ -32,7 +32,8 @@ BASE = dict(lpp_m=24.6, beam_m=6.57, draft_m=2.64, depth_m=3.5, block_coefficien
 
 @pytest.fixture(scope="module")
 def fishing24():
-    return load_vessel("fishing-24-open-well")  # the hull with its own bulwark and ports (fishing-24 gives them per well)
+    # the hull with its own bulwark and ports (fishing-24 gives them per well)
+    return load_vessel("fishing-24-open-well")
 
 
 def _cb(mesh, L, B, T):

@@ -115,7 +115,8 @@ def test_openapi_lists_the_figures_and_downloads(service):
             op = paths[f"/v1/squat-studies/{{job_id}}/plots/{name}.{fmt}"]["get"]
             assert media in op["responses"]["200"]["content"]
             assert "application/problem+json" in op["responses"]["409"]["content"]
-    assert "speed_m_s" in [p["name"] for p in paths["/v1/squat-studies/{job_id}/plots/side-force.svg"]["get"]["parameters"]]
+    side_force = paths["/v1/squat-studies/{job_id}/plots/side-force.svg"]["get"]
+    assert "speed_m_s" in [p["name"] for p in side_force["parameters"]]
     assert "text/csv" in paths["/v1/squat-studies/{job_id}/result.csv"]["get"]["responses"]["200"]["content"]
     assert "/v1/squat-studies/{job_id}/result.json" in paths
     assert "/" not in paths  # the dashboard is not part of the API

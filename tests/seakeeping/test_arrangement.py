@@ -45,7 +45,8 @@ TWO_WELLS = arranged({"forecastle": {"x_aft_m": 2.5, "height_m": 1.8},
     (lambda a: a["deckhouses"].append({"x_aft_m": -2.0, "x_fore_m": 0.0, "breadth_m": 7.0, "height_m": 2.0}),
      "arrangement.deckhouses[0].breadth_m"),  # wider than the deck
     (lambda a: a["deckhouses"].append({"x_aft_m": -2.0, "x_fore_m": 0.0, "y_centre_m": 2.5, "breadth_m": 2.0,
-                                       "height_m": 2.0}), "arrangement.deckhouses[0].breadth_m"),  # off centre, over the edge
+                                       "height_m": 2.0}),
+     "arrangement.deckhouses[0].breadth_m"),  # off centre, over the edge
     (lambda a: a["deckhouses"].append({"x_aft_m": 0.0, "x_fore_m": 4.0, "breadth_m": 2.0, "height_m": 2.0}),
      "arrangement.deckhouses[0].x_fore_m"),  # into the closed forecastle
     (lambda a: a["deckhouses"].append({"x_aft_m": 14.0, "x_fore_m": 15.0, "breadth_m": 1.0, "height_m": 2.0}),

@@ -35,7 +35,8 @@ from solvers.seakeeping.run import run_realisation
 def fingerprint(model, sea):
     h = {}
     for name in ("a", "b", "c"):
-        h["radiation_" + name] = hashlib.sha256(np.ascontiguousarray(getattr(model.radiation, name)).tobytes()).hexdigest()
+        data = np.ascontiguousarray(getattr(model.radiation, name)).tobytes()
+        h["radiation_" + name] = hashlib.sha256(data).hexdigest()
     result, _ = run_realisation(model, **sea)
     for name in ("t_s", "motions", "relative_deck_m", "deck_water_m3", "wave_elevation_m"):
         h[name] = hashlib.sha256(np.ascontiguousarray(getattr(result, name)).tobytes()).hexdigest()

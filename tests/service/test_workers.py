@@ -330,7 +330,8 @@ def test_revoke_with_the_broker_down_raises_quickly(monkeypatch):
 
     from app.core import dispatch
 
-    monkeypatch.setattr(dispatch, "_producer", Celery("fairway-test", broker="redis://127.0.0.1:1/0", set_as_current=False))
+    monkeypatch.setattr(dispatch, "_producer",
+                        Celery("fairway-test", broker="redis://127.0.0.1:1/0", set_as_current=False))
     began = time.monotonic()
     with pytest.raises(OperationalError):
         dispatch.revoke_job("abc")

@@ -195,7 +195,8 @@ def test_study_answer_and_allowable_speed():
     above = run_squat_study("mega-jumbo", {"width_m": 600, "depth_m": 19.65}, [150.0],
                             speed_m_s=u + r["allowable_speed_tolerance_m_s"], mesh="coarse",
                             method="free_surface", free_surface=grid)["results"][0]
-    assert at["sinkage_max_m"] <= margin * (1 + 2 * FEEDBACK_RTOL) and above["sinkage_max_m"] > margin * (1 - 2 * FEEDBACK_RTOL)
+    assert at["sinkage_max_m"] <= margin * (1 + 2 * FEEDBACK_RTOL)
+    assert above["sinkage_max_m"] > margin * (1 - 2 * FEEDBACK_RTOL)
 
 
 def test_sloped_bank_section_solves(hull, ship):

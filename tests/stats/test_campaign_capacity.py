@@ -116,4 +116,5 @@ def test_table1_text_marks_a_vm_beyond_the_capacity_and_the_cli_explains_it(caps
     _print_text({"tables": [m], "limits": [], "polar": [], "n_realisations": 4, "total_simulated_s": 3920.0,
                  "wall_s": 1.0})
     out = capsys.readouterr().out
-    assert "20.0*" in out and "* V_m capacity-bound: the Weibull fit puts it beyond the deck's capacity (20.0 m^3" in out
+    assert "20.0*" in out
+    assert "* V_m capacity-bound: the Weibull fit puts it beyond the deck's capacity (20.0 m^3" in out

@@ -246,7 +246,8 @@ def test_findings_rows_add_the_kg_224_capsize_check():
     assert len(rows) == 7
     # the paper's only capsize outside 60-150 deg is an inferred one at KG 3.04 m
     assert rows[3]["passed"] is False and rows[6]["passed"] is True
-    assert rows[6]["check"] == "every capsize at 60-150 deg, KG 2.24 m tables" and rows[6]["detail"] == "10 capsized cells"
+    assert rows[6]["check"] == "every capsize at 60-150 deg, KG 2.24 m tables"
+    assert rows[6]["detail"] == "10 capsized cells"
     a, ra = _north_sea_run(True, True)
     mine = t1.findings_rows([a])
     assert mine[6]["passed"] is False and "(5, 7) 180 deg" in mine[6]["detail"]
