@@ -4,8 +4,8 @@ Starts the API (``fairway serve --workers 0``) on a private ``FAIRWAY_HOME`` (em
 PostgreSQL + Redis with ``--backend postgres-redis`` and ``FAIRWAY_TEST_DATABASE_URL`` /
 ``FAIRWAY_TEST_REDIS_URL``), submits a small seakeeping campaign, then ``--kills`` times: starts a
 ``fairway worker``, waits until it makes progress (claims a new attempt of the campaign or stores a
-realisation), lets it run for a random 0-5 s more (seeded), SIGKILLs its whole process group (the reaper takes the stale attempt back
-after the heartbeat timeout, 6 s here).
+realisation), lets it run for a random 0-5 s more (seeded), SIGKILLs its whole process group (the
+reaper takes the stale attempt back after the heartbeat timeout, 6 s here).
 A last worker finishes the campaign. Meanwhile the same campaign is computed undisturbed with the
 library in a separate process. Checks, printed and reflected in the exit status:
 

@@ -1,6 +1,7 @@
 """Lifting squat study (Kutta wake) against the double-body study, same run.
 
-    OMP_NUM_THREADS=1 FAIRWAY_HULL_DATA=/work/shared/hulls python benchmarks/squat_lifting.py [--mesh medium] [--drift-deg 0]
+    OMP_NUM_THREADS=1 FAIRWAY_HULL_DATA=/work/shared/hulls python benchmarks/squat_lifting.py \\
+        [--mesh medium] [--drift-deg 0]
 
 A 4-offset study (DTC, the seed canal 600 m x 19.65 m, offsets 0/75/150/225
 m) by :func:`solvers.squat.lifting.run_lifting_study` with the wake at the

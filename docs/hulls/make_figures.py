@@ -118,7 +118,8 @@ def table(vessels) -> str:
             x = d.get(key)
             cells.append(fmt.format(x) if x is not None else "")
             pub = v.definition.get("published", {}).get(pkey) if pkey else None
-            cells.append(fmt.format(pub) if isinstance(pub, (int, float)) and "d" not in fmt else (str(pub) if pub is not None else ""))
+            cells.append(fmt.format(pub) if isinstance(pub, (int, float)) and "d" not in fmt
+                         else (str(pub) if pub is not None else ""))
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 

@@ -611,7 +611,8 @@ def run_line(label: str, data: Path, saved) -> str:
     wall = meta.get("process_wall_s")
     la = meta.get("load_average_start"), meta.get("load_average_end")
     return (f"| {label} | `{rel(data)}` | {str(meta.get('engine_commit', '?'))[:7]} | {meta.get('started_utc', '?')} - "
-            f"{meta.get('finished_utc', '?')} | " + (f"{wall / 60:.1f}" if wall else "-") + f" | {meta.get('workers', '-')} | "
+            f"{meta.get('finished_utc', '?')} | " + (f"{wall / 60:.1f}" if wall else "-")
+            + f" | {meta.get('workers', '-')} | "
             + (f"{la[0][0]:.1f} / {la[1][0]:.1f}" if la[0] and la[1] else "-") + f" | {meta.get('nice', '-')} | "
             f"{len(records)} | {n_cap} | {sim / 3600:.1f} | " + (f"{rt[len(rt) // 2]:.0f}" if rt else "-") + " |")
 

@@ -33,7 +33,8 @@ from solvers.seakeeping.model import build_model, ikeda_hull  # noqa: E402
 from solvers.seakeeping.roll_damping import IkedaHull, ikeda_roll_damping, simplified_ikeda  # noqa: E402
 
 KNOT_M_S = 1852.0 / 3600.0
-EXAMPLE_B44_HAT = 0.010156148773301035  # the authors' program for their example ship (tests/seakeeping/test_roll_damping.py)
+# the authors' program for their example ship (tests/seakeeping/test_roll_damping.py)
+EXAMPLE_B44_HAT = 0.010156148773301035
 BILGE_KEELS = {"length_m": 8.0, "breadth_m": 0.30}  # an assumption for the sensitivity only: ~1/3 L, 0.3 m deep
 OUT: list[str] = []
 
@@ -105,7 +106,8 @@ def part_fishing() -> None:
                 say(f"| {kg:.2f} | {speed_kn:g} | {'yes' if keels else 'no'} | {h.block_coefficient:.3f} | "
                     f"{h.midship_coefficient:.3f} | {h.og_m / h.draft_m:+.3f} | {w_n:.3f} | "
                     f"{w_n * math.sqrt(h.beam_m / (2 * G_M_S2)):.3f} | {d.linear_n_m_s / 1e3:.1f} | "
-                    f"{d.quadratic_n_m_s2 / 1e3:.1f} | {z[0]:.3f} | {z[1]:.3f} | {z[2]:.3f} | {0.05 * crit / 1e3:.1f} |")
+                    f"{d.quadratic_n_m_s2 / 1e3:.1f} | {z[0]:.3f} | {z[1]:.3f} | {z[2]:.3f} | "
+                    f"{0.05 * crit / 1e3:.1f} |")
     say()
     say("Warnings the method gives for fishing-24 (carried in every record's `roll_damping.warnings` and notes):")
     say()

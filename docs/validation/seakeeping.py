@@ -198,7 +198,8 @@ def fig1(info, ts):
 def fig2(info, ts):
     fig = Figure(figsize=(10, 7.5))
     ax = fig.subplots(4, 1, sharex=True)
-    for a, (key, lab, col) in zip(ax, (("heave_m", "heave [m]", "tab:green"), ("pitch_deg", "pitch [deg]\n(bow down +)", "tab:purple"),
+    for a, (key, lab, col) in zip(ax, (("heave_m", "heave [m]", "tab:green"),
+                                       ("pitch_deg", "pitch [deg]\n(bow down +)", "tab:purple"),
                                        ("roll_deg", "roll [deg]\n(stbd down +)", "tab:red"),
                                        ("wave_elevation_m", "wave elevation\nat midship [m]", "tab:gray")),
                                        strict=False):
@@ -614,8 +615,8 @@ were written before the campaigns ran. The reasons, largest first:
    roll** through the non-linear Froude-Krylov restoring, modulated by heave and pitch at the encounter
    period (the table below: the peak's encounter period is {te_head_lo:.1f}-{te_head_hi:.1f} s in head seas,
    {r_head_lo:.1f} (Baltic) to {r_head_hi:.1f} (North Sea, Tz 9 s) times the roll period, the Baltic peak near
-   the second instability region T_e = T_roll; waves of {lam_over_l:.1f} times the ship's length meet it at T_e = T_roll / 2, the principal region, where
-   a wave crest amidships changes the restoring most); a **yaw-roll
+   the second instability region T_e = T_roll; waves of {lam_over_l:.1f} times the ship's length meet it at
+   T_e = T_roll / 2, the principal region, where a wave crest amidships changes the restoring most); a **yaw-roll
    coupling**, where the autopilot's heading errors turn the head sea oblique and give it a direct roll
    excitation near resonance; the **damping at large roll** (Ikeda's equivalent linear damping is fitted for
    the record's own roll rate, and the simplified method is outside its range for this hull: the records'
@@ -753,8 +754,8 @@ def summary_paragraph(paper, matrices) -> str:
             fa = "capsize" if a["capsized"] else f"{a['roll_extreme_deg']:.1f} deg"
             fb = "capsize" if b["capsized"] else f"{b['roll_extreme_deg']:.1f} deg"
             beam.append(f"({hs:g}, {tz:g}): {fb} at KG 3.04 m against {fa} at KG 2.24 m")
-    return ("Cells with a capsize per table (Fairway: in any of the cell's realisations) - " + "; ".join(parts) + ". Beam seas (90 deg), Fairway's phi_e: "
-            + "; ".join(beam) + ".")
+    return ("Cells with a capsize per table (Fairway: in any of the cell's realisations) - " + "; ".join(parts)
+            + ". Beam seas (90 deg), Fairway's phi_e: " + "; ".join(beam) + ".")
 
 
 def _cell(m, h, hs, tz):

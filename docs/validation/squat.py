@@ -482,7 +482,8 @@ here; the redrawn figures above carry them.
 
 ## Fairway results per offset at 1 m/s
 
-| offset [m] | F2 [kN] | F3 [MN] | F4 [MN m] | F5 [MN m] | F6 [MN m] | s [mm] | t [1e-6 rad] | phi [1e-6 rad] | s_max [mm] | K [m] |
+| offset [m] | F2 [kN] | F3 [MN] | F4 [MN m] | F5 [MN m] | F6 [MN m] | s [mm] | t [1e-6 rad] | \
+phi [1e-6 rad] | s_max [mm] | K [m] |
 |---|---|---|---|---|---|---|---|---|---|---|
 """ + "\n".join(
         f"| {y:g} | {float(r['F2_N']) / 1e3:.2f} | {float(r['F3_N']) / 1e6:.4f} | {float(r['F4_Nm']) / 1e6:.4f} | "

@@ -6,8 +6,8 @@ Tuck's slender-body theory for a Wigley hull in a wide canal; the double body
 recovered as F_nh -> 0; the model's critical speed against the
 one-dimensional (Schijf) value; the seed paper's Table 2 offset trends; the
 DTC, KCS and FHR container models in a 7 m wide tank beside the double body,
-and the FHR model's tracks towards a sloped bank (predictions only). Nothing here is fitted to measurements. Run from the
-repository root (FAIRWAY_HULL_DATA pointing at the benchmark hulls):
+and the FHR model's tracks towards a sloped bank (predictions only). Nothing
+here is fitted to measurements. Run from the repository root (FAIRWAY_HULL_DATA pointing at the benchmark hulls):
 
     FAIRWAY_HULL_DATA=../shared/hulls .venv/bin/python docs/validation/squat_free_surface.py
 """

@@ -23,7 +23,8 @@ are the published lines.
     OMP_NUM_THREADS=1 FAIRWAY_HULL_DATA=/work/shared/hulls \
         python docs/validation/squat_table2_consistency.py > docs/validation/squat_table2_consistency.md
 
-(FAIRWAY_HULL_DATA defaults to ../shared/hulls beside the repository.) About 7 minutes with OMP_NUM_THREADS=1 (395 s on the shared machine).
+(FAIRWAY_HULL_DATA defaults to ../shared/hulls beside the repository.) About 7 minutes with
+OMP_NUM_THREADS=1 (395 s on the shared machine).
 ``--cache PATH`` pickles the computed tables after computing and, if PATH exists, renders from it
 instead of computing (to re-render the conclusions; the run time printed is the computing run's).
 """
@@ -238,8 +239,8 @@ def study_truncated(mesh_name: str, k_ladder, m_ladder, r_ladder, out: list[str]
         # Richardson in 1/K at each M from the last three K
         out.append("Convergence in K (last three K, ratio 2): observed order p and the extrapolated "
                    "centre-line sinkage [mm]; converged reference in the last column.\n")
-        out.append("| walls | s(K=" + str(k_ladder[-3]) + ") | s(K=" + str(k_ladder[-2]) + ") | s(K=" + str(k_ladder[-1])
-                   + ") | p | extrapolated (p observed) | extrapolated (p = 1) | reference "
+        out.append("| walls | s(K=" + str(k_ladder[-3]) + ") | s(K=" + str(k_ladder[-2]) + ") | s(K="
+                   + str(k_ladder[-1]) + ") | p | extrapolated (p observed) | extrapolated (p = 1) | reference "
                      "|\n|---|---|---|---|---|---|---|---|")
         for M in m_ladder:
             a, b, c = (rect[0.0][(K, M)].sinkage_m for K in k_ladder[-3:])
@@ -252,8 +253,9 @@ def study_truncated(mesh_name: str, k_ladder, m_ladder, r_ladder, out: list[str]
         out.append("")
         Mw = max(m for m in m_ladder if m is not None)
         out.append(f"#### All offsets with walls M = {Mw}: sinkage [mm], F3 [MN], s(y)/s(0)\n")
-        out.append("| K | " + " | ".join(f"s({y:g})" for y in OFFSETS_M) + " | " + " | ".join(f"F3({y:g})" for y in OFFSETS_M)
-                   + " | s75/s0 | s150/s0 | s225/s0 |\n|---|" + "---|" * 11)
+        out.append("| K | " + " | ".join(f"s({y:g})" for y in OFFSETS_M) + " | "
+                   + " | ".join(f"F3({y:g})" for y in OFFSETS_M) + " | s75/s0 | s150/s0 | s225/s0 |\n|---|"
+                   + "---|" * 11)
         for K in k_ladder:
             rs = [rect[y][(K, Mw)] for y in OFFSETS_M]
             out.append(f"| {K} | " + " | ".join(_mm(r.sinkage_m) for r in rs) + " | "
@@ -294,10 +296,11 @@ def study_truncated(mesh_name: str, k_ladder, m_ladder, r_ladder, out: list[str]
 
 def _ref_rows(out, s_conv, f3_conv, ncols, trim=None):
     rat = [s / s_conv[0] for s in s_conv[1:]]
-    row = ("| converged | " + " | ".join(_mm(s) for s in s_conv) + " | " + " | ".join(f"{f * 1e-6:.3f}" for f in f3_conv)
-           + " | " + " | ".join(f"{r:.3f}" for r in rat))
-    t2 = ("| Table 2 | " + " | ".join(f"{s:.2f}" for s in T2_SINKAGE_MM) + " | " + " | ".join(f"{f:.3f}" for f in T2_F3_MN)
-          + " | " + " | ".join(f"{s / T2_SINKAGE_MM[0]:.3f}" for s in T2_SINKAGE_MM[1:]))
+    row = ("| converged | " + " | ".join(_mm(s) for s in s_conv) + " | "
+           + " | ".join(f"{f * 1e-6:.3f}" for f in f3_conv) + " | " + " | ".join(f"{r:.3f}" for r in rat))
+    t2 = ("| Table 2 | " + " | ".join(f"{s:.2f}" for s in T2_SINKAGE_MM) + " | "
+          + " | ".join(f"{f:.3f}" for f in T2_F3_MN) + " | "
+          + " | ".join(f"{s / T2_SINKAGE_MM[0]:.3f}" for s in T2_SINKAGE_MM[1:]))
     if trim is not None:
         row += f" | {trim[0] * 1e6:.2f}"
         t2 += f" | {T2_TRIM_URAD[0]:.2f}"
@@ -568,7 +571,8 @@ def conclusions(res, rows) -> list[str]:
         rel = [(r[3]["results"][0]["sinkage_m"] / r[2].displacement_m3) / (s_mj / v_mj) for r in good]
         tr = [r[3]["results"][0]["trim_rad"] * 1e6 for r in good]
         out.append(f"* {', '.join(r[0] for r in good)} stretched to 364.9 x 57 x 17 m (C_b "
-                   + ", ".join(f"{r[2].displacement_m3 / (PAPER['lpp_m'] * PAPER['beam_m'] * PAPER['draft_m']):.3f}" for r in good)
+                   + ", ".join(f"{r[2].displacement_m3 / (PAPER['lpp_m'] * PAPER['beam_m'] * PAPER['draft_m']):.3f}"
+                               for r in good)
                    + f"): centre-line sinkage {min(s0) * 1e3:.2f} - {max(s0) * 1e3:.2f} mm as they are, "
                    f"{min(sc) * 1e3:.2f} - {max(sc) * 1e3:.2f} mm scaled to the paper's displacement, i.e. "
                    f"{min(sc) * 1e3 / T2_SINKAGE_MM[0]:.2f} - {max(sc) * 1e3 / T2_SINKAGE_MM[0]:.2f} x Table 2; "

@@ -184,7 +184,9 @@ def main(argv=None) -> int:
              f"gamma 3.3 through a low-pass RAO, lines to 2 rad/s; m0 = {m0:.4f} m^2, Tz = "
              f"{2 * math.pi * math.sqrt(m0 / m2):.2f} s) by an FFT with independent Gaussian cos and sin "
              "amplitudes per line; each record cut into transits of 600 s; up-crossings of the clearance c "
-             "counted in the samples (at 0.125 s = Tz / 77: an excursion above c ~ 4 sigma lasts Tz / (u sqrt(2 pi)) ~ 0.9 s on average, and sampling at 0.5 s missed enough of them to count ~14 % low). The formula is not used to draw or count. Intervals: +-3.5 standard errors "
+             "counted in the samples (at 0.125 s = Tz / 77: an excursion above c ~ 4 sigma lasts "
+             "Tz / (u sqrt(2 pi)) ~ 0.9 s on average, and sampling at 0.5 s missed enough of them to count "
+             "~14 % low). The formula is not used to draw or count. Intervals: +-3.5 standard errors "
              "(mean count: the transits' own scatter; probability: binomial at the Rice value).\n")
     L.append("| target p | c / sigma | transits | N Rice | N Monte Carlo (+-3.5 se) | p Rice | p Monte "
              "Carlo (+-3.5 se) | within |")
@@ -195,7 +197,10 @@ def main(argv=None) -> int:
                  f"{3.5 * sep:.2g} | {'yes' if ok else 'NO'} |")
     L.append("\nThe expected count is Rice's exactly (a Gaussian process); the probability adds the Poisson "
              "assumption (independent crossings), which clustering of crossings on successive wave groups "
-             "would break at low clearance; within the intervals above it does not show. The Monte Carlo sits a few per cent under Rice in every row (inside the intervals): the sampling still misses the shortest excursions, and clustering lowers P(at least one) below 1 - exp(-N); both leave the Poisson probability on the safe side. CI runs the 1e-1 "
+             "would break at low clearance; within the intervals above it does not show. The Monte Carlo "
+             "sits a few per cent under Rice in every row (inside the intervals): the sampling still misses "
+             "the shortest excursions, and clustering lowers P(at least one) below 1 - exp(-N); both leave "
+             "the Poisson probability on the safe side. CI runs the 1e-1 "
              "and 1e-2 rows with fewer transits (tests/transit/test_rice.py).\n")
     L.append("## 2. RAO long-wave limits and Capytaine at finite depth in deep water\n")
     L.append("Deep water, zero speed; heave and pitch in head seas, roll in beam seas, per unit wave amplitude "

@@ -162,7 +162,9 @@ def main() -> None:
         ("deadrise at keel amidships, half angle of entrance", f"{form['deadrise_midship_deg']:.1f} deg, "
                                                                f"{form['entrance_half_angle_deg']:.1f} deg"),
         ("freeboard amidships", f"{vessel.depth_m - T:.2f} m"),
-        ("freeing ports per side", f"{len(ports)} x {ports[0].length_m:.2f} m x {ports[0].height_m:.2f} m = {fp['fitted_area_m2']['port']:.3f} m^2 (required {fp['required_area_per_side_m2']:.3f} m^2, rule '{fp['rule']}')"),
+        ("freeing ports per side", f"{len(ports)} x {ports[0].length_m:.2f} m x {ports[0].height_m:.2f} m = "
+                                   f"{fp['fitted_area_m2']['port']:.3f} m^2 (required "
+                                   f"{fp['required_area_per_side_m2']:.3f} m^2, rule '{fp['rule']}')"),
         ("freeing-port centres (x, m)", ", ".join(f"{q.x_m:+.2f}" for q in ports)),
         ("highest KG meeting every criterion", f"{kg_lim:.3f} m (limited by {lim_name})"),
     ]
@@ -174,9 +176,12 @@ def main() -> None:
     for d in TABLE_DEG:
         i = int(np.argmin(np.abs(HEEL_DEG - d)))
         out.append(f"| {d:.0f} | " + " | ".join(f"{curves[kg].gz_m[i]:.3f}" for kg in KGS_M) + " |")
-    out.append("| max GZ (deg) | " + " | ".join(f"{curves[kg].max_gz_m:.3f} ({math.degrees(curves[kg].heel_at_max_gz_rad):.1f})" for kg in KGS_M) + " |")
+    out.append("| max GZ (deg) | "
+               + " | ".join(f"{curves[kg].max_gz_m:.3f} ({math.degrees(curves[kg].heel_at_max_gz_rad):.1f})"
+                            for kg in KGS_M) + " |")
     van = [curves[kg].vanishing_angle_rad for kg in KGS_M]
-    out.append("| vanishing angle (deg) | " + " | ".join("-" if v is None else f"{math.degrees(v):.1f}" for v in van) + " |")
+    out.append("| vanishing angle (deg) | " + " | ".join("-" if v is None else f"{math.degrees(v):.1f}" for v in van)
+               + " |")
     out.append("\n### Depth scan at KG 2.64 m (all else as the catalogue entry)\n")
     out.append("| depth (m) | freeboard (m) | criteria | governing | margin | GZ>=30 (m) | angle of max GZ (deg) |")
     out.append("|---|---|---|---|---|---|---|")
