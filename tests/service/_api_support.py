@@ -1,6 +1,6 @@
-"""Fixtures for the API tests: a migrated temporary SQLite database, two organisations
-with keys, a TestClient, and a fake ``app.core.dispatch`` recording enqueued jobs
-(no broker, no worker)."""
+"""Helpers for the API tests (the ``service`` fixture in tests/conftest.py is built on them): a
+migrated temporary SQLite database, two organisations with keys, a TestClient, and a fake
+``app.core.dispatch`` recording enqueued jobs (no broker, no worker)."""
 from __future__ import annotations
 
 import shutil
