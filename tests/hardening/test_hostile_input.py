@@ -11,7 +11,8 @@ import time
 import pytest
 
 from solvers.errors import InputError
-from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem, study
+from tests.service.test_workers import new_job, row
 
 pytestmark = pytest.mark.slow
 
@@ -220,7 +221,8 @@ def test_ascii_stl_bombs_are_refused_in_bounded_memory_and_time(name):
     elapsed = time.perf_counter() - t0
     assert isinstance(err, InputError), repr(err)
     assert err.field == "hull.mesh" and err.rule
-    assert peak < STL_REFUSAL_PEAK_BYTES, f"{peak / 2**20:.0f} MiB allocated to refuse a {len(data) / 2**20:.0f} MiB file"
+    assert peak < STL_REFUSAL_PEAK_BYTES, \
+        f"{peak / 2**20:.0f} MiB allocated to refuse a {len(data) / 2**20:.0f} MiB file"
     assert elapsed < BOUND_S
 
 
@@ -339,8 +341,6 @@ def test_physical_bounds_are_in_the_openapi_schema(service):
 
     assert str(int(MAX_CANAL_WIDTH_M)) in text and str(int(MAX_CANAL_DEPTH_M)) in text
 
-
-from tests.service.test_workers import db, new_job, row, settings  # noqa: E402,F401  (fixtures)
 
 SQUAT_REQUEST = {"vessel": "mega-jumbo", "vessel_ref": {"catalogue": "mega-jumbo"},
                  "canal": {"width_m": 600.0, "depth_m": 19.65, "points_y_z_m": None},

@@ -13,7 +13,7 @@ from sqlalchemy import update
 from app.core.db import session_scope
 from app.core.models import Job
 from tests.hardening.test_solver_properties import MEGA_JUMBO
-from tests.service._api_support import assert_problem, service, study  # noqa: F401  (fixture)
+from tests.service._api_support import assert_problem, study
 
 pytestmark = pytest.mark.slow
 
@@ -48,7 +48,8 @@ def _id_for(path: str, param: str, ids: dict[str, str]) -> str | None:
     if param == "batch_id":
         return ids["batch"]
     if param == "job_id":
-        return ids["seakeeping"] if "seakeeping" in path else ids["transit"] if "transit-plans" in path else ids["squat"]
+        return (ids["seakeeping"] if "seakeeping" in path
+                else ids["transit"] if "transit-plans" in path else ids["squat"])
     return None
 
 

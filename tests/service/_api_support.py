@@ -1,6 +1,6 @@
-"""Fixtures for the API tests: a migrated temporary SQLite database, two organisations
-with keys, a TestClient, and a fake ``app.core.dispatch`` recording enqueued jobs
-(no broker, no worker)."""
+"""Helpers for the API tests (the ``service`` fixture in tests/conftest.py is built on them): a
+migrated temporary SQLite database, two organisations with keys, a TestClient, and a fake
+``app.core.dispatch`` recording enqueued jobs (no broker, no worker)."""
 from __future__ import annotations
 
 import shutil
@@ -9,8 +9,6 @@ import types
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-
-import pytest
 
 _TEMPLATE: dict[str, Path] = {}
 
@@ -69,11 +67,11 @@ def make_service(home: Path, monkeypatch, database_url: str | None = None, templ
     (already migrated by the caller)."""
     from fastapi.testclient import TestClient
 
-    from app.core import vessels
     from app.auth import create_key
+    from app.core import vessels
     from app.core.db import dispose_all, session_scope
-    from app.main import create_app
     from app.core.settings import Settings
+    from app.main import create_app
 
     home.mkdir(parents=True, exist_ok=True)
     if database_url is None:
@@ -101,12 +99,6 @@ def make_service(home: Path, monkeypatch, database_url: str | None = None, templ
             yield Service(client, settings, fake, keys)
     finally:
         dispose_all()
-
-
-@pytest.fixture
-def service(tmp_path, tmp_path_factory, monkeypatch):
-    with make_service(tmp_path / "home", monkeypatch, template=_template_db(tmp_path_factory)) as svc:
-        yield svc
 
 
 def study(**over) -> dict:
