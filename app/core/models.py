@@ -1,78 +1,9 @@
 """SQLAlchemy ORM models: every table of the service (API and workers).
 
-All timestamps are UTC (``UTCDateTime``: timezone-aware on the way out, stored
-as ``timestamp with time zone`` on PostgreSQL and naive UTC on SQLite). Ids
-are uuid4 hex strings (32 characters) unless stated.
-
-Tables
-------
-``organisations``
-    id, name (unique), created_at.
-``api_keys``
-    id, org_id -> organisations, prefix (unique, the first 12 characters of the
-    key, shown in listings), key_hash (sha256 hex of the whole key), created_at,
-    revoked_at (null while valid).
-``vessels``
-    id, org_id, name, definition (JSON vessel definition; an uploaded mesh is
-    referenced as ``{"mesh_sha256": ...}``, never by a path), hydrostatics (JSON,
-    as the API answered it), mesh_sha256 (null for parametric), created_at.
-``batches``
-    id, org_id, size (number of jobs), created_at.
-``jobs`` (shared with ``workers/``)
-    id; org_id; kind ``'squat_study' | 'seakeeping_campaign' | 'transit_plan'``;
-    status ``'queued' | 'running' | 'succeeded' | 'failed' | 'cancelled'``;
-    request (JSON: the validated request, vessel resolved to
-    ``{"vessel": {"catalogue": name} | {"id": id}, ...}`` — see
-    ``app.schemas.squat``); progress_done, progress_total (int, units of work:
-    offsets for a squat study, realisations for a campaign); attempts (int, default 0; the worker adds 1 when
-    it starts a run); max_attempts (int); error (text, set when failed);
-    created_at, started_at, finished_at, heartbeat_at (UTC); worker (text, the
-    worker's host/pid name); batch_id (-> batches, nullable); batch_index (int, position in the
-    batch, nullable); celery_task_id
-    (text); time_limit_s (int, hard limit of one attempt); result (JSON, nullable:
-    the solver's answer without its per-offset list, e.g. n_panels, ship,
-    timings_s; written by the worker on success); waiting_since (UTC,
-    nullable: set while no task holds a running job, i.e. a campaign whose
-    realisations are all still in the queue; null while a task runs it, see
-    ``workers/jobstate.py``).
-``squat_offset_results`` (written by the workers)
-    job_id -> jobs, offset_index (int, position in the request's ``offsets_m``),
-    offset_m (float), payload (JSON: one element of
-    ``solvers.squat.run_squat_study(...)["results"]``); primary key
-    (job_id, offset_index) so that a re-run writes each result idempotently.
-``campaign_realisations`` (written by the workers)
-    job_id -> jobs, cell_index (int, position in the campaign's ``cells``),
-    realisation_index (int, 0 .. realisations_per_cell - 1), seed (JSON: what
-    ``Campaign.seed_for(cell, realisation)`` gave, so that a row names how to
-    reproduce it), record (JSON: ``run_campaign_realisation``'s answer),
-    created_at; primary key (job_id, cell_index, realisation_index): a
-    realisation re-run after a lost worker replaces its row, never adds one.
-``campaign_cells`` (written by a campaign's aggregator)
-    job_id -> jobs, cell_index, kg_m, hs_m, tz_s, heading_deg (floats, the
-    cell's coordinates, for the API's filters), summary (JSON:
-    ``solvers.stats.campaign.summarise_cell``); primary key (job_id, cell_index).
-``transit_departures`` (written by the workers)
-    job_id -> jobs, departure_index (int, position in the plan's departure window),
-    go (bool, for the API's filter), payload (JSON: one element of
-    ``solvers.transit.plan_transit(...)["departures"]``); primary key
-    (job_id, departure_index): a re-run replaces its rows.
-``plot_data`` (written by the workers: what figures need beyond the results)
-    job_id -> jobs, name (text <= 64: ``squat-panels`` the wetted panels'
-    polygons, ``squat-cp/<offset_index>`` the pressure coefficient per panel
-    at one offset, ``time-history/<cell_index>`` realisation 0 of a campaign
-    cell downsampled, ``transit-clearance`` a transit plan's minimum net
-    clearance per leg and departure), payload (JSON, bounded by the writer: see
-    ``workers/plot_data.py``), created_at; primary key (job_id, name).
-``workers`` (written by the workers: one row per pool process, see ``workers/liveness.py``)
-    name (``host:pid``, the name a lease carries), queue, host, pid, state
-    ``'warming' | 'idle' | 'busy'``, job_id (the job a busy process runs, no
-    foreign key: a row outlives its jobs), started_at, state_since, beat_at
-    (UTC; a row whose beat is older than ``FAIRWAY_HEARTBEAT_TIMEOUT_S`` is a
-    dead process).
-``idempotency_records``
-    id (int), org_id, key (the ``Idempotency-Key`` header), request_hash (sha256
-    of method, path and body), status_code, response (JSON body), headers (JSON
-    object of replayed headers, e.g. Location), created_at; unique (org_id, key).
+Timestamps are UTC (:class:`UTCDateTime`); ids are uuid4 hex strings (32
+characters) unless stated. Each class says what its table holds; the job row
+is the job's authority (``workers/jobstate.py``); ``migrations/`` builds the
+same schema (``tests/service/test_migrations.py`` compares them).
 
 Status transitions (workers): queued -> running -> succeeded | failed;
 running -> queued (retry, attempts < max_attempts); queued | running ->
@@ -162,6 +93,8 @@ ID = String(32)
 
 
 class Organisation(Base):
+    """A customer: its keys, vessels and jobs are its own."""
+
     __tablename__ = "organisations"
 
     id: Mapped[str] = mapped_column(ID, primary_key=True, default=new_id)
@@ -172,6 +105,9 @@ class Organisation(Base):
 
 
 class ApiKey(Base):
+    """An API key as ``prefix`` (its first 12 characters, shown in listings) and the sha256 of the
+    whole key, never the key itself; ``revoked_at`` is null while it is valid."""
+
     __tablename__ = "api_keys"
 
     id: Mapped[str] = mapped_column(ID, primary_key=True, default=new_id)
@@ -185,6 +121,9 @@ class ApiKey(Base):
 
 
 class Vessel(Base):
+    """An uploaded vessel: its definition (an uploaded mesh referenced by ``mesh_sha256``, never by a
+    path) and its hydrostatics as the API answered them."""
+
     __tablename__ = "vessels"
 
     id: Mapped[str] = mapped_column(ID, primary_key=True, default=new_id)
@@ -199,6 +138,9 @@ class Vessel(Base):
 
 
 class Batch(Base):
+    """Jobs submitted together (``POST /v1/batches``, ``fairway submit``): ``size`` jobs, each with its
+    ``batch_index``."""
+
     __tablename__ = "batches"
 
     id: Mapped[str] = mapped_column(ID, primary_key=True, default=new_id)
@@ -210,7 +152,11 @@ class Batch(Base):
 
 
 class Job(Base):
-    """A squat study, seakeeping campaign or transit plan run by a worker (columns: module docstring)."""
+    """A squat study, seakeeping campaign or transit plan (:class:`~app.core.kinds.JobKind`) run by
+    a worker. ``request`` is the validated request (vessel resolved); ``progress_done`` of
+    ``progress_total`` counts the kind's units of work; ``worker`` and ``heartbeat_at`` are the
+    lease; ``result`` is the solver's summary on success; ``waiting_since`` is set while no task
+    holds a running campaign (all its realisations queued)."""
 
     __tablename__ = "jobs"
 
@@ -265,7 +211,9 @@ WORKER_STATES = ("warming", "idle", "busy")
 
 
 class WorkerProcess(Base):
-    """A worker pool process's heartbeat row (columns: module docstring)."""
+    """One worker pool process (``host:pid``, the name its leases carry) and its heartbeat; a row
+    whose ``beat_at`` is older than ``FAIRWAY_HEARTBEAT_TIMEOUT_S`` is a dead process
+    (``workers/liveness.py``)."""
 
     __tablename__ = "workers"
 
@@ -286,6 +234,9 @@ class WorkerProcess(Base):
 
 
 class SquatOffsetResult(Base):
+    """One offset's result of a squat study (an element of ``run_squat_study(...)["results"]``), keyed
+    by its position so that a re-run rewrites it."""
+
     __tablename__ = "squat_offset_results"
 
     job_id: Mapped[str] = mapped_column(ForeignKey("jobs.id", ondelete="CASCADE"), primary_key=True)
@@ -295,6 +246,9 @@ class SquatOffsetResult(Base):
 
 
 class CampaignRealisation(Base):
+    """One realisation's record (``run_campaign_realisation``) and the ``seed`` that reproduces it;
+    keyed so that a re-run after a lost worker replaces the row, never adds one."""
+
     __tablename__ = "campaign_realisations"
 
     job_id: Mapped[str] = mapped_column(ForeignKey("jobs.id", ondelete="CASCADE"), primary_key=True)
@@ -306,6 +260,9 @@ class CampaignRealisation(Base):
 
 
 class CampaignCell(Base):
+    """A campaign cell's summary (``solvers.stats.campaign.summarise_cell``), written by the
+    aggregator, with the cell's coordinates for the API's filters."""
+
     __tablename__ = "campaign_cells"
 
     job_id: Mapped[str] = mapped_column(ForeignKey("jobs.id", ondelete="CASCADE"), primary_key=True)
@@ -318,6 +275,9 @@ class CampaignCell(Base):
 
 
 class TransitDeparture(Base):
+    """One departure of a transit plan (an element of ``plan_transit(...)["departures"]``); ``go`` for
+    the API's filter; a re-run replaces the rows."""
+
     __tablename__ = "transit_departures"
 
     job_id: Mapped[str] = mapped_column(ForeignKey("jobs.id", ondelete="CASCADE"), primary_key=True)
@@ -327,6 +287,9 @@ class TransitDeparture(Base):
 
 
 class PlotDatum(Base):
+    """What a figure needs beyond the results (the names below), bounded by its writer
+    (``workers/plot_data.py``)."""
+
     __tablename__ = "plot_data"
 
     #: names of the rows (the key scheme shared by workers/plot_data.py and the plot routes)
@@ -342,6 +305,9 @@ class PlotDatum(Base):
 
 
 class IdempotencyRecord(Base):
+    """A replayable answer to a POST with an ``Idempotency-Key``: the hash of method, path and
+    body, the status, body and replayed headers; unique per organisation and key."""
+
     __tablename__ = "idempotency_records"
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True, autoincrement=True)
