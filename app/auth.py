@@ -19,9 +19,9 @@ from typing import Any
 
 from fastapi import Depends, Request
 from fastapi.security import APIKeyHeader
-from starlette.concurrency import run_in_threadpool
 from sqlalchemy import or_, select
 from sqlalchemy.orm import Session
+from starlette.concurrency import run_in_threadpool
 
 from .core.models import ApiKey, Organisation, utcnow
 from .problems import Problem

@@ -10,15 +10,15 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError, version
 
 from fastapi import FastAPI
-from fastapi_offline import FastAPIOffline
 from fastapi.openapi.utils import get_openapi
+from fastapi_offline import FastAPIOffline
 
 from . import problems
 from .core import upload_check
 from .core.db import database
+from .core.settings import Settings, load_settings
 from .limits import BodyLimitMiddleware
 from .ratelimit import RateLimitMiddleware
-from .core.settings import Settings, load_settings
 
 DESCRIPTION = """\
 Operational limits for ships: squat on an off-centre track in a canal

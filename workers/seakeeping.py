@@ -188,7 +188,8 @@ def summarise(lease, campaign) -> dict[str, Any]:
     all of this engine version (JobFailure otherwise: never pooled across versions)."""
     from sqlalchemy import select
 
-    from app.core.models import CampaignCell, CampaignRealisation as R, utcnow
+    from app.core.models import CampaignCell, utcnow
+    from app.core.models import CampaignRealisation as R
     from solvers.seakeeping.version import engine_version
     from solvers.stats.campaign import campaign_limits, summarise_cell, table1_matrices
 

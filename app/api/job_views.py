@@ -1,7 +1,7 @@
 """The read side every job kind shares: ``GET {prefix}/{id}`` and ``GET {prefix}`` (filtered, keyset pages)."""
 from __future__ import annotations
 
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from typing import Annotated
 
 from fastapi import APIRouter, Depends, Query, Request
@@ -41,7 +41,7 @@ def _aware(value: datetime | None, field: str) -> datetime | None:
     if value.tzinfo is None:
         raise validation_problem(field, "must carry a time zone (e.g. 2026-01-31T12:00:00Z)")
     try:  # the columns hold UTC: an offset that pushes the instant past year 1 or 9999 cannot be compared
-        return value.astimezone(timezone.utc)
+        return value.astimezone(UTC)
     except OverflowError:
         raise validation_problem(field, "must lie between 0001-01-01 and 9999-12-31 in UTC") from None
 

@@ -2,7 +2,8 @@
 ``/problems/plot-unavailable``) with its media type and a short private cache."""
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 from fastapi.responses import Response
 

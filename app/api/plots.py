@@ -16,7 +16,8 @@ F_nh = 0.7 a 422 on ``speed_m_s``.
 """
 from __future__ import annotations
 
-from typing import Any, Callable, Literal
+from collections.abc import Callable
+from typing import Any, Literal
 
 from fastapi import APIRouter, Depends, Query
 from fastapi.responses import Response

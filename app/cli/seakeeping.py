@@ -5,7 +5,6 @@ Both draw a progress bar with time left on stderr (``app.cli.progress``):
 """
 from __future__ import annotations
 
-import argparse
 import contextlib
 import json
 import math
@@ -116,8 +115,8 @@ def _run(args) -> int:
 
 
 def _rao(args) -> int:
-    from solvers.errors import InputError
     from app.cli.progress import ProgressBar
+    from solvers.errors import InputError
     from solvers.seakeeping.rao import DOF_NAMES, frequency_domain_rao, time_domain_rao
 
     try:

@@ -445,7 +445,6 @@ def cmd_serve(args) -> int:
     settings = _settings()
     check_home(settings.home)
     from app.main import create_app
-
     from workers.reaper import Reaper
 
     _upgrade_or_explain(settings.database_url_resolved)

@@ -81,7 +81,7 @@ cancelled (API). A worker must never overwrite ``cancelled``.
 from __future__ import annotations
 
 import uuid
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from typing import Any, ClassVar
 
 from sqlalchemy import (
@@ -119,7 +119,7 @@ def _sql_list(values) -> str:
 
 
 def utcnow() -> datetime:
-    return datetime.now(timezone.utc)
+    return datetime.now(UTC)
 
 
 def new_id() -> str:
@@ -137,7 +137,7 @@ class UTCDateTime(TypeDecorator):
             return None
         if value.tzinfo is None:
             raise ValueError("naive datetime given to a UTC column")
-        value = value.astimezone(timezone.utc)
+        value = value.astimezone(UTC)
         if dialect.name == "sqlite":
             value = value.replace(tzinfo=None)
         return value
@@ -146,8 +146,8 @@ class UTCDateTime(TypeDecorator):
         if value is None:
             return None
         if value.tzinfo is None:
-            return value.replace(tzinfo=timezone.utc)
-        return value.astimezone(timezone.utc)
+            return value.replace(tzinfo=UTC)
+        return value.astimezone(UTC)
 
 
 class Base(DeclarativeBase):
@@ -254,7 +254,7 @@ class Job(Base):
 
     @classmethod
     def queued(cls, org_id: str, kind: str, request: dict, progress_total: int, max_attempts: int,
-               time_limit_s: int) -> "Job":
+               time_limit_s: int) -> Job:
         """A new job waiting for a worker: nothing done of ``progress_total``, no attempt yet."""
         return cls(org_id=org_id, kind=kind, status=JobStatus.QUEUED, request=request, progress_done=0,
                    progress_total=progress_total, attempts=0, max_attempts=max_attempts,

@@ -398,7 +398,6 @@ def _free_surface_checks(v, canal, ship, speed_m_s: float, body) -> None:
     from solvers.hull.panelling import MESH_DENSITIES
     from solvers.squat.free_surface import FreeSurfaceSquatSolver
     from solvers.squat.shallow_water import ShallowWaterGrid
-
     from solvers.squat.speeds import check_free_surface_speeds
 
     grid = ShallowWaterGrid(**body.solver_method()["free_surface"]) if body.free_surface else None

@@ -291,7 +291,8 @@ def allowable_speed_data(result: dict, request: dict | None = None) -> PlotData:
                              "solvers.squat.MAX_DEPTH_FROUDE", "dotted", "0.4"))
     limit = result.get("speed_limit_m_s")
     if view.free_surface and limit is not None:
-        from solvers.squat.free_surface import CRITICAL_SPEED_FRACTION, MAX_DEPTH_FROUDE as FS_MAX_DEPTH_FROUDE
+        from solvers.squat.free_surface import CRITICAL_SPEED_FRACTION
+        from solvers.squat.free_surface import MAX_DEPTH_FROUDE as FS_MAX_DEPTH_FROUDE
 
         series.append(Series(f"speed limit ({limit:.2f} m/s: the lower of {CRITICAL_SPEED_FRACTION:g} x the critical "
                              f"(Schijf) speed and F_nh = {FS_MAX_DEPTH_FROUDE:g})", span,
