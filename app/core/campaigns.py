@@ -30,7 +30,9 @@ from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 
 from solvers.errors import InputError
+from solvers.seakeeping.campaign import load_campaign
 
+from . import vessels
 from .bounds import check_json_values
 from .errors import Conflict
 from .kinds import KINDS, JobKind, JobStatus
@@ -73,8 +75,6 @@ def campaign_source(session: Session, org_id: str, request: dict[str, Any], sett
     organisation's stored definition with its mesh reference turned into the
     stored file's path (only the service makes that path).
     """
-    from . import vessels
-
     ref = request.get("vessel_ref") or {}
     src = {k: v for k, v in request.items() if k != "vessel_ref"}
     if "catalogue" in ref:
@@ -93,8 +93,6 @@ def campaign_source(session: Session, org_id: str, request: dict[str, Any], sett
 
 def load_request(session: Session, org_id: str, request: dict[str, Any], settings: Settings):
     """``load_campaign`` on a request with its ``vessel_ref`` (raises ``InputError`` with the library's field)."""
-    from solvers.seakeeping.campaign import load_campaign
-
     return load_campaign(campaign_source(session, org_id, request, settings))
 
 
@@ -103,8 +101,6 @@ def new_campaign_job(session: Session, org_id: str, body: dict[str, Any], settin
     """A queued campaign job (added to the session, not committed). Raises 422 problems naming the field
     (``prefix`` + the request's dotted field, e.g. ``sea_states.1.hs_m``); a campaign over the budget is a
     422 whose rule gives the figure and the limit."""
-    from . import vessels
-
     if not isinstance(body, dict):
         raise InputError(prefix.rstrip(".") or "body", "must be a JSON object (a campaign definition)")
     check_json_values(body, prefix.rstrip("."))

@@ -17,9 +17,11 @@ import threading
 from collections.abc import Iterator, Set
 from contextlib import contextmanager
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from sqlalchemy import Connection, Table, create_engine, event
+from sqlalchemy.dialects import postgresql, sqlite
 from sqlalchemy.engine import Engine, make_url
 from sqlalchemy.orm import Session, sessionmaker
 
@@ -56,8 +58,6 @@ def make_engine(url: str) -> Engine:
     u = make_url(url)
     if u.get_backend_name() == "sqlite":
         if u.database and u.database != ":memory:":
-            from pathlib import Path
-
             Path(u.database).expanduser().parent.mkdir(parents=True, exist_ok=True)
         engine = create_engine(
             url,
@@ -106,8 +106,6 @@ def upsert(conn: Connection, table: Table, values: dict[str, Any], keys: list[st
            keep: Set[str] = frozenset()) -> None:
     """INSERT ... ON CONFLICT (keys) DO UPDATE on SQLite and PostgreSQL; columns in ``keep``
     keep their stored value on conflict."""
-    from sqlalchemy.dialects import postgresql, sqlite
-
     name = conn.dialect.name
     stmt: postgresql.Insert | sqlite.Insert
     if name == "postgresql":

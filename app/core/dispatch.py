@@ -26,10 +26,10 @@ def producer():
     global _producer
     with _producer_lock:
         if _producer is None:
-            from celery import Celery
+            from celery import Celery  # noqa: PLC0415 import-light module: Celery only when sending
 
-            from .broker import celery_config
-            from .settings import load_settings
+            from .broker import celery_config  # noqa: PLC0415 import-light module: Celery only when sending
+            from .settings import load_settings  # noqa: PLC0415 import-light module: settings (pydantic) only when sending
 
             app = Celery("fairway", set_as_current=False)
             app.conf.update(celery_config(load_settings()))
@@ -47,7 +47,7 @@ class DispatchError(RuntimeError):
 
 def time_limits(time_limit_s: int) -> tuple[int, int]:
     """(soft, hard) Celery time limits in s for a job allowed ``time_limit_s``."""
-    from .broker import HARD_LIMIT_GRACE_S
+    from .broker import HARD_LIMIT_GRACE_S  # noqa: PLC0415 import-light module: Celery only when sending
 
     t = int(time_limit_s)
     if t <= 0 or t > LONGEST_TASK_S:

@@ -44,8 +44,10 @@ from typing import TYPE_CHECKING, Any, cast
 from sqlalchemy import CursorResult, select, update
 from sqlalchemy.orm import Session
 
+from app.core.dispatch import enqueue_job, revoke_job
 from solvers.errors import InputError
 
+from . import vessels
 from .errors import Conflict, DomainError, NotFound
 from .kinds import ACTIVE_STATUSES, KINDS, TERMINAL_STATUSES, JobKind, JobStatus
 from .models import Job, utcnow
@@ -96,7 +98,6 @@ def check_squat_request(
     """Checks that depend on the settings, then the solver's own cheap input checks."""
     if len(body.offsets_m) > settings.max_offsets:
         raise InputError(_prefixed(prefix, "offsets_m"), f"at most {settings.max_offsets} offsets")
-    from . import vessels
 
     try:
         vessels.squat_solver_checks(session, org_id, ref, body, settings)
@@ -112,8 +113,6 @@ def new_squat_job(
     session: Session, org_id: str, body: SquatStudyRequest, settings: Settings, *, prefix: str = ""
 ) -> Job:
     """A queued squat-study job (added to the session, not committed). Raises 422 problems."""
-    from . import vessels
-
     ref = vessels.resolve_ref(session, org_id, body.vessel, field=_prefixed(prefix, "vessel"))
     check_squat_request(session, org_id, ref, body, settings, prefix)
     request = body.model_dump(mode="json")
@@ -127,8 +126,6 @@ def new_squat_job(
 
 def enqueue(jobs: list[Job]) -> None:
     """Hand committed jobs to the workers. Failures leave them queued (the reaper retries)."""
-    from app.core.dispatch import enqueue_job
-
     for job in jobs:
         try:
             enqueue_job(job.id, job.kind, job.time_limit_s)
@@ -219,8 +216,6 @@ def cancel_job(session: Session, org_id: str, job_id: str) -> Job:
     if res.rowcount == 0 and job.status in TERMINAL_STATUSES and job.status != JobStatus.CANCELLED:
         raise Conflict(f"job {job.id} already {job.status}; it cannot be cancelled", code="job-finished")
     if res.rowcount:
-        from app.core.dispatch import revoke_job
-
         try:
             revoke_job(job.id)
         except Exception:  # broker down: the cancel stands, the worker sees the cancelled status

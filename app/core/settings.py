@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from limits import parse_many
 from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
@@ -87,8 +88,6 @@ class Settings(BaseSettings):
     @field_validator("rate_limit_per_client", "rate_limit_per_key", "rate_limit_auth_failures")
     @classmethod
     def _rate_limit(cls, value: str) -> str:
-        from limits import parse_many
-
         try:
             parse_many(value)
         except ValueError:

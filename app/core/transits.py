@@ -43,15 +43,24 @@ solved (squat, and the wave response of a leg with waves) of the route's legs.
 """
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from solvers.errors import InputError
+from solvers.hull.vessel import load_vessel
+from solvers.squat.study import prepare
+from solvers.transit import load_transit
+from solvers.transit.plan import LEVEL_MARGIN_M, MAX_RESOLVES
+from solvers.transit.squat_grid import DRY_MARGIN_M, canal_at_level, lattice
 
+from . import vessels
 from .bounds import check_json_values
+from .campaigns import campaign_source
 from .errors import Conflict
+from .jobs import DEFAULT_GRID_CELLS, FEEDBACK_SOLVES, MESH_WORK
 from .kinds import KINDS, JobKind, JobStatus
 from .models import Job, TransitDeparture
 from .pagination import decode_index_token, encode_index_token
@@ -75,24 +84,17 @@ def cache_dir(settings: Settings):
 def transit_source(session: Session, org_id: str, request: dict[str, Any], settings: Settings) -> dict[str, Any]:
     """The definition ``load_transit`` takes for a stored (or being accepted) request: ``vessel`` the
     catalogue name, or the organisation's stored definition with its mesh as the stored file's path."""
-    from .campaigns import campaign_source
-
     return campaign_source(session, org_id, request, settings)  # the same vessel rule and resolution
 
 
 def load_request(session: Session, org_id: str, request: dict[str, Any], settings: Settings):
     """``load_transit`` on a request with its ``vessel_ref`` (raises ``InputError`` with the library's field)."""
-    from solvers.transit import load_transit
-
     return load_transit(transit_source(session, org_id, request, settings))
 
 
 def squat_solves(transit) -> list[int]:
     """Per leg, the tide levels the plan will solve the squat at (the lattice of
     ``solvers.transit.plan.TransitPlan._solve_squat`` without the dry levels)."""
-    from solvers.transit.plan import LEVEL_MARGIN_M
-    from solvers.transit.squat_grid import DRY_MARGIN_M, lattice
-
     tmax = max(transit.draught_fore_m, transit.draught_aft_m)
     out = []
     for i, leg in enumerate(transit.legs):
@@ -105,13 +107,6 @@ def squat_solves(transit) -> list[int]:
 def check_legs_squat(transit) -> None:
     """The squat solver's cheap refusals of each leg at the top of its tide lattice (module
     docstring), as ``InputError`` naming the leg's field (``route[i].speed_m_s``)."""
-    from dataclasses import replace
-
-    from solvers.hull.vessel import load_vessel
-    from solvers.squat.study import prepare
-    from solvers.transit.plan import LEVEL_MARGIN_M
-    from solvers.transit.squat_grid import DRY_MARGIN_M, canal_at_level, lattice
-
     v = load_vessel(transit.vessel)
     v = replace(v, draft_m=transit.draught_mean_m, gm_m=transit.gm_m, kg_m=None)  # as squat_grid.solve_level
     tmax = max(transit.draught_fore_m, transit.draught_aft_m)
@@ -134,8 +129,6 @@ def check_legs_squat(transit) -> None:
 
 def squat_level_work(transit, leg) -> float:
     """Work units of one squat level of ``leg`` (module docstring)."""
-    from .jobs import DEFAULT_GRID_CELLS, FEEDBACK_SOLVES, MESH_WORK
-
     w = MESH_WORK[transit.squat.mesh]
     if transit.squat.method == "free_surface":
         grid = transit.squat.free_surface or {}
@@ -154,8 +147,6 @@ def hydro_seconds(transit) -> float:
 
 def transit_time_limit_s(transit, settings: Settings) -> int:
     """``jobs.time_limit_s`` of a plan, s (module docstring)."""
-    from solvers.transit.plan import MAX_RESOLVES
-
     units = sum(n * squat_level_work(transit, leg) for n, leg in zip(squat_solves(transit), transit.legs))
     # the maximum draught re-plans the whole route at up to MAX_RESOLVES draughts, each as costly as the plan
     plans = 1 + (MAX_RESOLVES if transit.max_draught_departure_s is not None else 0)
@@ -167,8 +158,6 @@ def new_transit_job(session: Session, org_id: str, body: dict[str, Any], setting
                     prefix: str = "") -> Job:
     """A queued transit-plan job (added to the session, not committed). Raises 422 problems naming the
     field (``prefix`` + the definition's dotted field, e.g. ``route.0.length_m``)."""
-    from . import vessels
-
     if not isinstance(body, dict):
         raise InputError(prefix.rstrip(".") or "body", "must be a JSON object (a transit definition)")
     check_json_values(body, prefix.rstrip("."))

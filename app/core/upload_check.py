@@ -15,15 +15,25 @@ wait for it.
 """
 from __future__ import annotations
 
+import ctypes
 import logging
 import multiprocessing
+import resource
+import signal
+import tempfile
 import threading
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures import TimeoutError as FutureTimeout
 from concurrent.futures.process import BrokenProcessPool
+from pathlib import Path
 from typing import Any
 
 from solvers.errors import InputError, LimitError
+from solvers.hull.analytic import box_barge
+from solvers.hull.formats import write_mesh
+from solvers.hull.vessel import load_vessel
+
+from .jsonable import compute_hydrostatics
 
 log = logging.getLogger("fairway.api")
 
@@ -38,13 +48,8 @@ _lock = threading.Lock()
 
 def _child_setup(limit: int) -> None:
     """In the child: the address-space limit, and (Linux) die with the API process rather than linger."""
-    import resource
-
     resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
     try:
-        import ctypes
-        import signal
-
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
     except (OSError, AttributeError):  # not Linux: the pool's own shutdown still ends it
         pass
@@ -53,10 +58,6 @@ def _child_setup(limit: int) -> None:
 def _check_in_child(definition: dict[str, Any]) -> tuple:
     """In the child: load the vessel and its hydrostatics; plain tuples back (exceptions do not pickle)."""
     try:
-        from solvers.hull.vessel import load_vessel
-
-        from .jsonable import compute_hydrostatics
-
         loaded = load_vessel(definition)
         return ("ok", compute_hydrostatics(loaded), getattr(loaded, "name", None))
     except LimitError as exc:
@@ -69,12 +70,6 @@ def _check_in_child(definition: dict[str, Any]) -> tuple:
 
 def _warm_in_child() -> bool:
     """In the child: import the readers and load a small mesh vessel once (numba's cached kernels)."""
-    import tempfile
-    from pathlib import Path
-
-    from solvers.hull.analytic import box_barge
-    from solvers.hull.formats import write_mesh
-
     with tempfile.TemporaryDirectory() as tmp:
         path = write_mesh(box_barge(100.0, 20.0, 10.0, 10, 4, 4), Path(tmp) / "warm.stl")
         out = _check_in_child({"name": "warm", "lpp_m": 100.0, "beam_m": 20.0, "draft_m": 5.0, "depth_m": 10.0,

@@ -35,11 +35,21 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from solvers.errors import InputError
+from solvers.hull.panelling import MESH_DENSITIES
+from solvers.hull.vessel import CATALOGUE_DIR, MissingHullData, load_vessel
+from solvers.hull.vessel import catalogue_names as solver_catalogue_names
+from solvers.squat.free_surface import FreeSurfaceSquatSolver, section_limits
+from solvers.squat.lifting import check_lifting_canal, check_lifting_hull
+from solvers.squat.shallow_water import ShallowWaterGrid
+from solvers.squat.speeds import check_below_limit, check_free_surface_speeds
+from solvers.squat.study import prepare
 
+from . import upload_check
 from .bounds import check_json_values
 from .errors import NotFound, Unavailable
 from .jsonable import compute_hydrostatics, jsonable
 from .models import Job, Vessel, utcnow
+from .pagination import decode_name_token, encode_name_token, paginate, split_page
 from .settings import Settings
 
 log = logging.getLogger("fairway.api")
@@ -55,15 +65,11 @@ MAX_DEFINITION_DEPTH = 12
 
 def catalogue_names() -> list[str]:
     """Names of the built-in vessels."""
-    from solvers.hull.vessel import catalogue_names as names
-
-    return sorted(names())
+    return sorted(solver_catalogue_names())
 
 
 @functools.lru_cache(maxsize=64)
 def _catalogue_entry(name: str) -> tuple[dict, dict]:
-    from solvers.hull.vessel import CATALOGUE_DIR
-
     definition = json.loads((CATALOGUE_DIR / f"{name}.json").read_text())
     return jsonable(definition), compute_hydrostatics(_catalogue_vessel(name))
 
@@ -87,8 +93,6 @@ def catalogue_listed(name: str) -> dict[str, Any]:
     try:
         return catalogue_out(name)
     except Unavailable:
-        from solvers.hull.vessel import CATALOGUE_DIR
-
         definition = jsonable(json.loads((CATALOGUE_DIR / f"{name}.json").read_text()))
         return {"id": name, "name": name, "source": "catalogue", "definition": definition, "hydrostatics": None,
                 "available": False, "mesh_sha256": None, "created_at": None}
@@ -191,8 +195,6 @@ def definition_for_solver(definition: dict[str, Any], settings: Settings, mesh_f
 def load_definition(definition: dict[str, Any], settings: Settings, mesh_file: Path | None = None):
     """``solvers.hull.vessel.load_vessel`` on a stored definition; an InputError's rule names
     no server path (the stored mesh is "the uploaded mesh")."""
-    from solvers.hull.vessel import load_vessel
-
     try:
         return load_vessel(definition_for_solver(definition, settings, mesh_file))
     except InputError as exc:
@@ -202,8 +204,6 @@ def load_definition(definition: dict[str, Any], settings: Settings, mesh_file: P
 def check_upload(definition: dict[str, Any], settings: Settings, staged: Path) -> tuple[dict, str | None]:
     """(hydrostatics, name) of a definition with a staged mesh, checked out of this process; an
     InputError's rule names no server path."""
-    from . import upload_check
-
     try:
         return upload_check.check_vessel(definition_for_solver(definition, settings, staged))
     except InputError as exc:
@@ -323,8 +323,6 @@ def resolve_ref(session: Session, org_id: str, ref: str, *, field: str = "vessel
 
 @functools.lru_cache(maxsize=16)
 def _catalogue_vessel(name: str):
-    from solvers.hull.vessel import MissingHullData, load_vessel
-
     try:
         return load_vessel(name)
     except MissingHullData as exc:  # the rule lists the folders looked in: the log's, not the answer's
@@ -371,8 +369,6 @@ def squat_solver_checks(session: Session, org_id: str, ref: dict[str, str], body
     offset, a GM known; the free-surface method's speed and patch refusals; the lifting method's
     rectangular canal, drifted hull clear of the walls and a trailing edge. Raises ``InputError``
     with the request's field names."""
-    from solvers.squat.study import prepare
-
     vessel = load_ref(session, org_id, ref, settings)
     try:
         v, canal, _, ship, speed = prepare(vessel, body.canal.for_solver(), list(body.offsets_m), 1.0, body.gm_m,
@@ -380,8 +376,6 @@ def squat_solver_checks(session: Session, org_id: str, ref: dict[str, str], body
         if body.method == "free_surface":
             _free_surface_checks(v, canal, ship, speed, body)
         elif body.method == "lifting":
-            from solvers.squat.lifting import check_lifting_canal, check_lifting_hull
-
             check_lifting_canal(canal, list(body.offsets_m), ship, body.drift_deg)
             check_lifting_hull(v, body.mesh)  # a trailing edge to shed the wake from: tens of ms
         if body.method != "free_surface" and body.speeds_m_s:
@@ -395,11 +389,6 @@ def _free_surface_checks(v, canal, ship, speed_m_s: float, body) -> None:
     patch long enough for the disturbance at this speed), for the study's speed and each of
     ``speeds_m_s``. The Schijf speed needs the hull's midship
     area (101 sections cut from the mesh): 0.4-0.7 s a request, measured on a loaded 2-core machine."""
-    from solvers.hull.panelling import MESH_DENSITIES
-    from solvers.squat.free_surface import FreeSurfaceSquatSolver
-    from solvers.squat.shallow_water import ShallowWaterGrid
-    from solvers.squat.speeds import check_free_surface_speeds
-
     grid = ShallowWaterGrid(**body.solver_method()["free_surface"]) if body.free_surface else None
     solver = FreeSurfaceSquatSolver(v.hull.mesh, v.draft_m, ship, canal, MESH_DENSITIES[body.mesh], grid)
     solver.check_speed(speed_m_s)
@@ -409,9 +398,6 @@ def _free_surface_checks(v, canal, ship, speed_m_s: float, body) -> None:
 def _speed_limit_checks(v, canal, ship, speeds_m_s: list[float]) -> None:
     """Every double-body speed below the section's speed limit (0.9 x Schijf's critical speed or
     less): the same midship-area cost as the free-surface checks, paid only when speeds are given."""
-    from solvers.squat.free_surface import section_limits
-    from solvers.squat.speeds import check_below_limit
-
     check_below_limit(speeds_m_s, *section_limits(v.hull.mesh, ship, canal))
 
 
@@ -420,8 +406,6 @@ def list_vessels(session: Session, org_id: str, page_size: int, page_token: str 
     """The vessels a request may name: the catalogue first (by name, ``source: "catalogue"``), then
     the organisation's own, newest first; ``source`` keeps one of the two. One page token runs
     through both (a name token in the catalogue, a row token after it)."""
-    from .pagination import decode_name_token, encode_name_token, paginate, split_page
-
     after = decode_name_token(page_token) if page_token else None
     in_catalogue = page_token is None or after is not None
     items: list[dict[str, Any]] = []
