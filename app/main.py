@@ -10,10 +10,12 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError, version
 
 from fastapi import FastAPI
+from fastapi.middleware.cors import CORSMiddleware
 from fastapi.openapi.utils import get_openapi
 from fastapi_offline import FastAPIOffline
 
-from . import problems
+from . import dashboard, problems
+from .api import batches, downloads, health, jobs, plots, seakeeping, squat_studies, transit_plans, vessels
 from .core import upload_check
 from .core.db import database
 from .core.settings import Settings, load_settings
@@ -61,9 +63,6 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     problems.install(app)
 
-    from . import dashboard
-    from .api import batches, downloads, health, jobs, plots, seakeeping, squat_studies, transit_plans, vessels
-
     for module in (health, vessels, squat_studies, plots, downloads, seakeeping, transit_plans, batches, jobs):
         app.include_router(module.router)
     dashboard.install(app)
@@ -72,8 +71,6 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.add_middleware(BodyLimitMiddleware, settings=settings)
     app.add_middleware(RateLimitMiddleware, settings=settings)
     if settings.cors_origin_list:
-        from fastapi.middleware.cors import CORSMiddleware
-
         app.add_middleware(
             CORSMiddleware,
             allow_origins=settings.cors_origin_list,

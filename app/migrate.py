@@ -6,15 +6,17 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from alembic import command
+from alembic.config import Config
+from alembic.script import ScriptDirectory
+
+import migrations
+
 from .core.settings import load_settings
 
 
 def alembic_config(database_url: str | None = None):
     """An Alembic ``Config`` pointing at the packaged ``migrations`` folder."""
-    from alembic.config import Config
-
-    import migrations
-
     url = database_url or load_settings().database_url_resolved
     cfg = Config()
     # __path__, not __file__: an editable install made before migrations/ had an
@@ -27,13 +29,9 @@ def alembic_config(database_url: str | None = None):
 
 def upgrade(database_url: str | None = None, revision: str = "head") -> None:
     """Bring the database at ``database_url`` (default: the settings') to ``revision``."""
-    from alembic import command
-
     command.upgrade(alembic_config(database_url), revision)
 
 
 def current_heads() -> tuple[str, ...]:
     """The head revision(s) of the packaged migrations."""
-    from alembic.script import ScriptDirectory
-
     return tuple(ScriptDirectory.from_config(alembic_config("sqlite://")).get_heads())

@@ -23,7 +23,9 @@ from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import BaseModel, Field
+from sqlalchemy.exc import OperationalError
 from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.routing import Match
 
 from solvers.errors import InputError
 
@@ -179,8 +181,6 @@ _METHODS = ("GET", "HEAD", "POST", "PUT", "PATCH", "DELETE", "OPTIONS")
 def allowed_methods(request: Request) -> list[str]:
     """Every method some route serves at this request's path (Starlette's 405 names only the first
     route's, e.g. POST for /v1/squat-studies, which also answers GET)."""
-    from starlette.routing import Match
-
     routes = request.app.router.routes
     return [m for m in _METHODS
             if any(r.matches({**request.scope, "method": m})[0] == Match.FULL for r in routes)]
@@ -217,8 +217,6 @@ def install(app: FastAPI) -> None:
         if exc.status_code == 405:
             headers["Allow"] = ", ".join(allowed_methods(request))
         return problem_response(request, Problem(exc.status_code, detail, headers=headers))
-
-    from sqlalchemy.exc import OperationalError
 
     @app.exception_handler(OperationalError)
     async def _database_unavailable(request: Request, exc: OperationalError):

@@ -27,6 +27,10 @@ import logging
 import math
 import time
 
+from limits import parse_many
+from limits.storage import storage_from_string
+from limits.strategies import MovingWindowRateLimiter
+from starlette.concurrency import run_in_threadpool
 from starlette.types import ASGIApp, Receive, Scope, Send
 
 from .core.settings import Settings
@@ -42,10 +46,6 @@ class RateLimiter:
     """The three limits of ``settings`` over one storage (shared by every request of this process)."""
 
     def __init__(self, settings: Settings):
-        from limits import parse_many
-        from limits.storage import storage_from_string
-        from limits.strategies import MovingWindowRateLimiter
-
         url = settings.rate_limit_storage_url or "memory://"
         self.in_memory = url.startswith("memory://")
         self.storage = storage_from_string(url)
@@ -91,7 +91,6 @@ class RateLimitMiddleware:
         assert self.limiter is not None  # __call__ calls the limiter only when it is enabled
         if self.limiter.in_memory:
             return fn(*args)
-        from starlette.concurrency import run_in_threadpool
 
         return await run_in_threadpool(fn, *args)
 

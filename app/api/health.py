@@ -15,6 +15,8 @@ import time
 from fastapi import APIRouter, Request
 from sqlalchemy import text
 
+from ..core.census import census
+from ..core.dispatch import broker_ok as check
 from ..problems import Problem, responses
 
 log = logging.getLogger("fairway.api")
@@ -52,7 +54,6 @@ def broker_ok() -> bool:
         if _broker_last is not None and _broker_last[0] >= arrived:
             return _broker_last[1]
         began = time.monotonic()
-        from ..core.dispatch import broker_ok as check
 
         try:
             ok = bool(check())
@@ -66,8 +67,6 @@ def broker_ok() -> bool:
 def workers_census(request: Request, conn=None):
     """The live worker processes of this service's queue (``app.core.census.census``; on ``conn``,
     a request's own connection, when given)."""
-    from ..core.census import census
-
     settings = request.app.state.settings
     return census(request.app.state.db, settings.queue, settings.heartbeat_timeout_s, conn)
 

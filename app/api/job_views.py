@@ -10,6 +10,7 @@ from sqlalchemy import and_
 from sqlalchemy.orm import Session, joinedload
 from starlette.concurrency import run_in_threadpool
 
+from .. import idempotency
 from ..auth import api_key_header, authenticate, authenticate_with
 from ..core import jobs
 from ..core.kinds import KINDS, JobKind, JobStatus
@@ -18,6 +19,7 @@ from ..problems import responses, validation_problem
 from ..schemas.common import JobOut, JobPage
 from ..schemas.common import JobStatus as StatusFilter
 from .deps import page_size
+from .health import workers_census
 
 
 def _iso_8601(value):
@@ -51,8 +53,6 @@ def accept_job(session: Session, org_id, key: str | None, method_path: tuple[str
     """The write side every job kind shares: replay an Idempotency-Key's first
     answer, or create the job (``create()`` returns the committed-to-be row),
     record the 202 answer with its Location, and enqueue it once committed."""
-    from .. import idempotency
-
     req_hash = idempotency.request_hash(*method_path, payload)
     replay = idempotency.lookup(session, org_id, key, req_hash)
     if replay is not None:
@@ -73,8 +73,6 @@ def note_waiting(request: Request, outs: list[dict], session: Session) -> list[d
     request's read session, only when a job is queued): 'warming up' or 'no worker running'."""
     queued = [o for o in outs if o["status"] == JobStatus.QUEUED]
     if queued:
-        from .health import workers_census
-
         status = workers_census(request, session.connection()).status
         stage = {"warming up": "warming up", "degraded": "no worker running"}.get(status)
         for o in queued:

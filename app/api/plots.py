@@ -21,6 +21,7 @@ from typing import Any, Literal
 
 from fastapi import APIRouter, Depends, Query
 from fastapi.responses import Response
+from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from ..core import jobs
@@ -84,8 +85,6 @@ def figure_bytes(study: dict[str, Any], name: str, fmt: str, **params: Any) -> b
 
 def squat_pressure_rows(session: Session, job_id: str) -> tuple[dict | None, dict[int, dict]]:
     """(``squat-panels`` payload or None, {offset_index: ``squat-cp/<i>`` payload}) of a study."""
-    from sqlalchemy import select
-
     pre = PlotDatum.SQUAT_CP_PREFIX
     rows = session.execute(select(PlotDatum.name, PlotDatum.payload).where(
         PlotDatum.job_id == job_id, PlotDatum.name.like("squat-%"))).all()

@@ -21,6 +21,8 @@ from fastapi import APIRouter, Body, Depends, Query, Request
 from fastapi.responses import Response
 from sqlalchemy.orm import Session
 
+from solvers.stats.campaign import to_csv
+
 from ..core import campaigns, jobs
 from ..core.kinds import KINDS
 from ..core.settings import Settings
@@ -125,8 +127,6 @@ def _csv_route(path: str, summary: str, description: str):
 @_csv_route("/{job_id}/cells.csv", "A succeeded campaign's cell summaries as CSV", "One row per cell")
 def campaign_cells_csv(job_id: str, principal: Principal = Depends(current_principal),
                        session: Session = Depends(get_session)) -> Response:
-    from solvers.stats.campaign import to_csv
-
     cells = all_cells(session, jobs.get_job(session, principal.org_id, job_id, KIND))
     return _file(to_csv(cells, _columns(cells)), "text/csv; charset=utf-8", job_id, "cells.csv")
 
@@ -135,8 +135,6 @@ def campaign_cells_csv(job_id: str, principal: Principal = Depends(current_princ
             "One row per (KG, Tz, heading) line")
 def campaign_limits_csv(job_id: str, principal: Principal = Depends(current_principal),
                         session: Session = Depends(get_session)) -> Response:
-    from solvers.stats.campaign import to_csv
-
     rows = campaigns.limits(jobs.get_job(session, principal.org_id, job_id, KIND)).get("limits") or []
     return _file(to_csv(rows, _columns(rows)), "text/csv; charset=utf-8", job_id, "limits.csv")
 

@@ -22,6 +22,9 @@ from fastapi import APIRouter, Body, Depends, Query, Request
 from fastapi.responses import Response
 from sqlalchemy.orm import Session
 
+from solvers.stats.campaign import to_csv
+from solvers.transit import parse_utc
+
 from ..core import jobs, transits
 from ..core.kinds import KINDS
 from ..core.settings import Settings
@@ -120,8 +123,6 @@ def leg_rows(result: dict[str, Any]) -> list[dict[str, Any]]:
 
 
 def window_rows(result: dict[str, Any]) -> list[dict[str, Any]]:
-    from solvers.transit import parse_utc
-
     return [{"open_utc": w["open_utc"], "close_utc": w["close_utc"],
              "duration_s": parse_utc("close_utc", w["close_utc"]) - parse_utc("open_utc", w["open_utc"])}
             for w in result.get("windows") or []]
@@ -133,8 +134,6 @@ def _file(body: str, media_type: str, job_id: str, name: str) -> Response:
 
 
 def _csv(rows: list[dict], columns, job_id: str, name: str) -> Response:
-    from solvers.stats.campaign import to_csv
-
     return _file(to_csv(rows, list(columns)), "text/csv; charset=utf-8", job_id, name)
 
 

@@ -14,8 +14,11 @@ from typing import TypedDict
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.collections import PolyCollection
+from matplotlib.colors import TwoSlopeNorm
 from matplotlib.figure import Figure
 from matplotlib.layout_engine import ConstrainedLayoutEngine
+from matplotlib.patches import Patch
 
 FORMATS = ("svg", "png")
 MEDIA_TYPES = {"svg": "image/svg+xml", "png": "image/png"}
@@ -357,8 +360,6 @@ def draw(data: PlotData, *, width_in: float | None = None, height_in: float = 4.
 
 
 def _draw_patches(fig: Figure, ax, p: Patches) -> None:
-    from matplotlib.collections import PolyCollection
-
     coll = PolyCollection([list(poly) for poly in p.polygons], array=list(p.values), cmap=p.cmap,
                           edgecolors="0.35", linewidths=0.15)
     coll.set_clim(p.vmin, p.vmax)
@@ -368,8 +369,6 @@ def _draw_patches(fig: Figure, ax, p: Patches) -> None:
 
 
 def _draw_grid(fig: Figure, ax, g: Grid) -> None:
-    import numpy as np
-
     vals = np.array([[math.nan if v is None else float(v) for v in row] for row in g.values])
     img = ax.imshow(np.ma.masked_invalid(vals), cmap=g.cmap, aspect="auto", origin="upper")
     ax.set_xticks(range(len(g.columns)), g.columns, fontsize=8)
@@ -387,9 +386,6 @@ def _draw_grid(fig: Figure, ax, g: Grid) -> None:
 
 
 def _draw_mesh(fig: Figure, ax, m: Mesh) -> None:
-    import numpy as np
-    from matplotlib.colors import TwoSlopeNorm
-
     vals = np.array([[math.nan if v is None else float(v) for v in row] for row in m.values])
     finite = vals[np.isfinite(vals)]
     norm = None
@@ -405,8 +401,6 @@ def _draw_mesh(fig: Figure, ax, m: Mesh) -> None:
 
 
 def _draw_sectors(fig: Figure, ax, c: Sectors, title: str) -> None:
-    from matplotlib.patches import Patch
-
     width = math.radians(c.width_deg)
     for r, row in enumerate(c.categories):
         for a, cat in zip(c.angles_deg, row):

@@ -30,6 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from solvers.errors import InputError
+from solvers.stats.weibull import rice_bin_count
 
 from .figure import SAFE_COLOR, Grid, Panel, PlotData, PlotUnavailable, Sectors, Series
 
@@ -114,8 +115,6 @@ def time_history_data(history: dict, cell: dict) -> PlotData:
 def grouped_densities(maxima) -> tuple[np.ndarray, np.ndarray]:
     """(bin edges in m^3, relative frequency densities in 1/m^3) of ``maxima``: the grouping of
     :func:`solvers.stats.weibull.fit_weibull_least_squares` (density n_j / (n Delta))."""
-    from solvers.stats.weibull import rice_bin_count
-
     x = np.asarray(maxima, dtype=float)
     edges = np.linspace(0.0, float(x.max()), rice_bin_count(x.size) + 1)
     counts = np.histogram(x, bins=edges)[0]

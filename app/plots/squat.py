@@ -41,10 +41,16 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 from matplotlib.figure import Figure
+from scipy.optimize import brentq
 
 from solvers.constants import G_M_S2
 from solvers.errors import InputError
+from solvers.hull.mesh import Mesh
+from solvers.squat import MAX_DEPTH_FROUDE, RectangularCanal, empirical, make_canal, shallow_water_factor
+from solvers.squat.free_surface import CRITICAL_SPEED_FRACTION
+from solvers.squat.free_surface import MAX_DEPTH_FROUDE as FS_MAX_DEPTH_FROUDE
 
 from .figure import KNOT_M_S, Panel, Patches, PlotData, PlotUnavailable, Series, draw
 
@@ -85,8 +91,6 @@ class SquatStudyView:
 
     @classmethod
     def from_study(cls, result: dict[str, Any], request: dict[str, Any] | None = None) -> SquatStudyView:
-        from solvers.squat import RectangularCanal, make_canal
-
         request = request or {}
         rows = result.get("offsets", result.get("results"))
         if not rows:
@@ -129,8 +133,6 @@ class SquatStudyView:
     @property
     def speed_cap_m_s(self) -> float:
         """U at F_nh = MAX_DEPTH_FROUDE (inf in deep water): the model's limit."""
-        from solvers.squat import MAX_DEPTH_FROUDE
-
         h = self.froude_depth_m
         return MAX_DEPTH_FROUDE * math.sqrt(G_M_S2 * h) if math.isfinite(h) else math.inf
 
@@ -140,8 +142,6 @@ class SquatStudyView:
 
     def factor(self, speed_m_s: float, field: str = "speed_m_s") -> float:
         """Tuck's shallow-water factor at U (InputError naming ``field`` at F_nh >= 0.7)."""
-        from solvers.squat import shallow_water_factor
-
         return shallow_water_factor(speed_m_s, self.froude_depth_m, field=field)
 
     def notes(self) -> tuple[str, ...]:
@@ -215,10 +215,6 @@ def empirical_allowable_speeds(view: SquatStudyView) -> list[EmpiricalAllowableS
     Empty for a section canal (the bed under the ship varies), deep water or no K_min. The
     formulas' squat grows monotonically with U, so a sign change on (0, U_cap) brackets the
     only root."""
-    from scipy.optimize import brentq
-
-    from solvers.squat import empirical
-
     kmin = view.required_ukc_m
     if kmin is None or view.static_clearance_m is None or not math.isfinite(view.froude_depth_m):
         return []
@@ -291,9 +287,6 @@ def allowable_speed_data(result: dict, request: dict | None = None) -> PlotData:
                              "solvers.squat.MAX_DEPTH_FROUDE", "dotted", "0.4"))
     limit = result.get("speed_limit_m_s")
     if view.free_surface and limit is not None:
-        from solvers.squat.free_surface import CRITICAL_SPEED_FRACTION
-        from solvers.squat.free_surface import MAX_DEPTH_FROUDE as FS_MAX_DEPTH_FROUDE
-
         series.append(Series(f"speed limit ({limit:.2f} m/s: the lower of {CRITICAL_SPEED_FRACTION:g} x the critical "
                              f"(Schijf) speed and F_nh = {FS_MAX_DEPTH_FROUDE:g})", span,
                              (limit, limit), "solvers.squat.free_surface.section_limits", "dotted", "0.4"))
@@ -426,10 +419,6 @@ def pressure_data(result: dict, request: dict | None, panels: dict | None, cp_ro
     three panels of coloured polygons (port side, starboard side, bottom; water frame, m) with a
     common colour bar. ``panels`` the stored ``squat-panels`` row, ``cp_rows`` {offset_index:
     ``squat-cp/<i>`` row}. PlotUnavailable when the study's worker stored no panels."""
-    import numpy as np
-
-    from solvers.hull.mesh import Mesh
-
     view = SquatStudyView.from_study(result, request)
     i = _offset_index(view, request or {}, offset_m)
     if view.method == "lifting":
