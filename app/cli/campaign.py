@@ -23,10 +23,16 @@ from __future__ import annotations
 
 import contextlib
 import json
+import multiprocessing
 import sys
 import time
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import TYPE_CHECKING
+
+from app.cli import CLIError
+from app.cli.progress import ProgressBar
+from app.cli.seakeeping import _cache_dir
 
 if TYPE_CHECKING:
     from solvers.seakeeping.campaign import Campaign
@@ -57,7 +63,7 @@ def register(sub) -> None:
 
 
 def _load(path: Path, realisations: int | None = None):
-    from solvers.seakeeping.campaign import load_campaign, read_definition
+    from solvers.seakeeping.campaign import load_campaign, read_definition  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
     d = read_definition(path)
     if realisations is not None and isinstance(d, dict):
@@ -66,7 +72,7 @@ def _load(path: Path, realisations: int | None = None):
 
 
 def _budget(c) -> dict:
-    from solvers.seakeeping.campaign import MAX_SIMULATED_S
+    from solvers.seakeeping.campaign import MAX_SIMULATED_S  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
     return {"n_cells": len(c.cells), "realisations_per_cell": c.realisations_per_cell,
             "n_realisations": c.n_realisations, "total_simulated_s": c.total_simulated_s,
@@ -82,14 +88,14 @@ def _validate(args) -> int:
 
 def _init_worker(definition: dict, cache_dir: str) -> None:
     global _WORKER_CAMPAIGN, _WORKER_CACHE_DIR
-    from solvers.seakeeping.campaign import load_campaign
+    from solvers.seakeeping.campaign import load_campaign  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
     _WORKER_CAMPAIGN = load_campaign(definition)
     _WORKER_CACHE_DIR = cache_dir
 
 
 def _work(cell_index: int, realisation_index: int) -> dict:
-    from solvers.seakeeping.campaign import run_campaign_realisation
+    from solvers.seakeeping.campaign import run_campaign_realisation  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
     assert _WORKER_CAMPAIGN is not None, "_init_worker runs first"
     return run_campaign_realisation(_WORKER_CAMPAIGN, cell_index, realisation_index, cache_dir=_WORKER_CACHE_DIR)
@@ -100,8 +106,6 @@ class _Progress:
     (:class:`app.cli.progress.ProgressBar`; off a terminal one line per realisation)."""
 
     def __init__(self, n_cells: int, per_cell: int, stream=None, width: int = 28):
-        from app.cli.progress import ProgressBar
-
         self.n_cells, self.per_cell = n_cells, per_cell
         self.total = n_cells * per_cell
         self.bar = ProgressBar(self.total, stream, width=width, min_interval_s=0.0, log_steps=self.total)
@@ -126,8 +130,6 @@ def _execute(c, tasks: list, workers: int, cache_dir: str, on_record) -> None:
         for t in tasks:
             on_record(_work(*t))
         return
-    import multiprocessing
-    from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
                                initializer=_init_worker, initargs=(c.to_dict(), cache_dir))
@@ -200,10 +202,8 @@ def _resume_mismatch(stored: dict, c) -> list[str]:
 
 
 def _run(args) -> int:
-    from app.cli import CLIError
-    from app.cli.seakeeping import _cache_dir
-    from solvers.seakeeping.version import engine_version
-    from solvers.stats.campaign import campaign_limits, summarise_cell, table1_matrices, to_csv
+    from solvers.seakeeping.version import engine_version  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
+    from solvers.stats.campaign import campaign_limits, summarise_cell, table1_matrices, to_csv  # noqa: PLC0415 heavy (numpy, scipy): kept out of `fairway --help`, which imports every command module
 
     if args.realisations is not None and args.realisations < 1:
         raise CLIError("--realisations must be >= 1")

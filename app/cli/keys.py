@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import argparse
 
+from . import CLIError
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("keys", help="manage API keys")
@@ -28,9 +30,9 @@ def register(subparsers) -> None:
 
 
 def _session():
-    from ..core.db import session_scope
-    from ..core.settings import load_settings
-    from ..migrate import upgrade
+    from ..core.db import session_scope  # noqa: PLC0415 heavy (pydantic, sqlalchemy): kept out of `fairway --help`, which imports every command module
+    from ..core.settings import load_settings  # noqa: PLC0415 heavy (pydantic): kept out of `fairway --help`, which imports every command module
+    from ..migrate import upgrade  # noqa: PLC0415 heavy (pydantic): kept out of `fairway --help`, which imports every command module
 
     settings = load_settings()
     upgrade(settings.database_url_resolved)
@@ -38,8 +40,7 @@ def _session():
 
 
 def _create(args: argparse.Namespace) -> int:
-    from ..auth import create_key
-    from . import CLIError
+    from ..auth import create_key  # noqa: PLC0415 heavy (fastapi, pydantic, sqlalchemy): kept out of `fairway --help`, which imports every command module
 
     if not args.org.strip():
         raise CLIError("--org: must not be empty")
@@ -52,8 +53,7 @@ def _create(args: argparse.Namespace) -> int:
 
 
 def _revoke(args: argparse.Namespace) -> int:
-    from ..auth import revoke_key
-    from . import CLIError
+    from ..auth import revoke_key  # noqa: PLC0415 heavy (fastapi, pydantic, sqlalchemy): kept out of `fairway --help`, which imports every command module
 
     with _session() as session:
         row = revoke_key(session, args.key)
@@ -65,9 +65,9 @@ def _revoke(args: argparse.Namespace) -> int:
 
 
 def _list(args: argparse.Namespace) -> int:
-    from sqlalchemy import select
+    from sqlalchemy import select  # noqa: PLC0415 heavy (sqlalchemy): kept out of `fairway --help`, which imports every command module
 
-    from ..core.models import ApiKey, Organisation
+    from ..core.models import ApiKey, Organisation  # noqa: PLC0415 heavy (sqlalchemy): kept out of `fairway --help`, which imports every command module
 
     with _session() as session:
         q = select(ApiKey, Organisation.name).join(Organisation).order_by(ApiKey.created_at)

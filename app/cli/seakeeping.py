@@ -10,7 +10,11 @@ import json
 import math
 import os
 import sys
+import time
 from pathlib import Path
+
+from app.cli.progress import ProgressBar
+from solvers.errors import InputError
 
 KNOT_M_S = 1852.0 / 3600.0
 
@@ -56,9 +60,7 @@ def register(sub) -> None:
 
 
 def _model(args, headings_rad=None):
-    import time
-
-    from solvers.seakeeping import build_model
+    from solvers.seakeeping import build_model  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
     # no bar inside the build (its parts report no progress): say what is being waited for
     hydro = "" if args.no_hydrodynamics else "; the hydrodynamic database takes minutes on first use, then is cached"
@@ -75,8 +77,7 @@ def _model(args, headings_rad=None):
 
 
 def _run(args) -> int:
-    from app.cli.progress import ProgressBar
-    from solvers.seakeeping.run import check_sea_state, run_realisation
+    from solvers.seakeeping.run import check_sea_state, run_realisation  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
     check_sea_state(args.hs_m, args.tz_s)  # before the (possibly long) model build
     heading = math.radians(args.heading_deg)
@@ -95,7 +96,7 @@ def _run(args) -> int:
         end = " (stopped: capsized)" if result.capsized else ""
         bar.show(bar.total, f"seakeeping: simulated {result.t_s[-1]:.0f}/{args.duration_s:g} s{end}")
     if args.timeseries:
-        import numpy as np
+        import numpy as np  # noqa: PLC0415 heavy (numpy): kept out of `fairway --help`, which imports every command module
 
         cols = ["t_s", "wave_elevation_m", "surge_m", "sway_m", "heave_m", "roll_rad", "pitch_rad", "yaw_rad",
                 "zr_port_m", "zr_starboard_m", "deck_water_m3"]
@@ -115,9 +116,7 @@ def _run(args) -> int:
 
 
 def _rao(args) -> int:
-    from app.cli.progress import ProgressBar
-    from solvers.errors import InputError
-    from solvers.seakeeping.rao import DOF_NAMES, frequency_domain_rao, time_domain_rao
+    from solvers.seakeeping.rao import DOF_NAMES, frequency_domain_rao, time_domain_rao  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
     try:
         periods = [float(x) for x in args.periods_s.split(",") if x.strip()]

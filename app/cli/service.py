@@ -25,12 +25,20 @@ migrations (docker-compose runs it before the API starts).
 from __future__ import annotations
 
 import argparse
+import ctypes
 import os
 import shutil
 import signal
 import subprocess
 import sys
+import threading
+import time
 from pathlib import Path
+
+from app.core.kinds import ACTIVE_STATUSES, JobStatus
+from solvers.warmup import SEED_CANAL, SEED_MESH, SEED_OFFSETS_M, SEED_VESSEL, is_warm, warm
+
+from . import CLIError
 
 #: Seconds ``fairway serve`` waits for its worker to exit before SIGKILLing its process group.
 WORKER_STOP_TIMEOUT_S = 10.0
@@ -110,13 +118,11 @@ def register(subparsers) -> None:
 
 
 def _settings():
-    from workers.config import load_worker_settings
+    from workers.config import load_worker_settings  # noqa: PLC0415 heavy (pydantic): kept out of `fairway --help`, which imports every command module
 
     try:
         return load_worker_settings()
     except ValueError as exc:  # pydantic ValidationError names the variable
-        from app.cli import CLIError
-
         raise CLIError(f"bad FAIRWAY_* setting: {exc}") from None
 
 
@@ -127,8 +133,6 @@ MIN_FREE_BYTES = 16 * 2**20
 def check_home(home: Path) -> None:
     """FAIRWAY_HOME must be a folder we can write to, with room: else a CLIError (exit 2) at start,
     instead of a traceback or a database that fails half-way through a write."""
-    from . import CLIError
-
     try:
         home.mkdir(parents=True, exist_ok=True)
         probe = home / f".write-probe-{os.getpid()}"
@@ -151,11 +155,9 @@ def check_home(home: Path) -> None:
 
 def _upgrade_or_explain(url: str) -> None:
     """Migrate; a database that cannot be opened or written is a CLIError naming it, not a traceback."""
-    from sqlalchemy.exc import OperationalError
+    from sqlalchemy.exc import OperationalError  # noqa: PLC0415 heavy (sqlalchemy): kept out of `fairway --help`, which imports every command module
 
-    from app.migrate import upgrade
-
-    from . import CLIError
+    from app.migrate import upgrade  # noqa: PLC0415 heavy (pydantic): kept out of `fairway --help`, which imports every command module
 
     try:
         upgrade(url)
@@ -164,7 +166,7 @@ def _upgrade_or_explain(url: str) -> None:
 
 
 def cmd_db_upgrade(args) -> int:
-    from app.migrate import upgrade
+    from app.migrate import upgrade  # noqa: PLC0415 heavy (pydantic): kept out of `fairway --help`, which imports every command module
 
     settings = _settings()
     upgrade(settings.database_url_resolved)
@@ -173,20 +175,19 @@ def cmd_db_upgrade(args) -> int:
 
 
 def _redact(url: str) -> str:
-    from sqlalchemy.engine import make_url
+    from sqlalchemy.engine import make_url  # noqa: PLC0415 heavy (sqlalchemy): kept out of `fairway --help`, which imports every command module
 
     return make_url(url).render_as_string(hide_password=True)
 
 
 def cmd_status(args) -> int:
     """Print the census and every worker process row, and the queued / running jobs."""
-    from sqlalchemy import func, select
+    from sqlalchemy import func, select  # noqa: PLC0415 heavy (sqlalchemy): kept out of `fairway --help`, which imports every command module
 
-    from app.core.census import census
-    from app.core.db import database
-    from app.core.kinds import ACTIVE_STATUSES, JobStatus
-    from app.core.models import Job
-    from workers.liveness import processes
+    from app.core.census import census  # noqa: PLC0415 heavy (pydantic, sqlalchemy): kept out of `fairway --help`, which imports every command module
+    from app.core.db import database  # noqa: PLC0415 heavy (pydantic, sqlalchemy): kept out of `fairway --help`, which imports every command module
+    from app.core.models import Job  # noqa: PLC0415 heavy (sqlalchemy): kept out of `fairway --help`, which imports every command module
+    from workers.liveness import processes  # noqa: PLC0415 heavy (pydantic, sqlalchemy): kept out of `fairway --help`, which imports every command module
 
     settings = _settings()
     db = database(settings)
@@ -209,8 +210,8 @@ def cmd_worker(args) -> int:
     """Run a Celery worker in this process, with a reaper thread."""
     settings = _settings()
     check_home(settings.home)
-    from workers.celery_app import QUEUE, app
-    from workers.reaper import Reaper
+    from workers.celery_app import QUEUE, app  # noqa: PLC0415 heavy (celery, pydantic): kept out of `fairway --help`, which imports every command module
+    from workers.reaper import Reaper  # noqa: PLC0415 heavy (pydantic): kept out of `fairway --help`, which imports every command module
 
     concurrency = args.concurrency or default_job_processes()
     if args.nice:
@@ -220,8 +221,7 @@ def cmd_worker(args) -> int:
     background = None
     starting = _starting_row(settings)
     if not args.no_warm:
-        from solvers.warmup import is_warm
-        from workers.celery_app import PRELOAD_ENV
+        from workers.celery_app import PRELOAD_ENV  # noqa: PLC0415 heavy (celery, pydantic): kept out of `fairway --help`, which imports every command module
 
         warm_before_jobs()
         os.environ[PRELOAD_ENV] = "1"  # the pool processes (spawned after this) load the kernels at start
@@ -254,11 +254,11 @@ WARM_LATER = ("panelled", "seakeeping")
 def _starting_row(settings):
     """This process's ``workers`` row, ``warming`` from its start (imports, warm-up, pool start) until
     Celery says the worker is ready and a pool process has its own row (``stop_when_replaced``)."""
-    from celery.signals import worker_ready
+    from celery.signals import worker_ready  # noqa: PLC0415 heavy (celery): kept out of `fairway --help`, which imports every command module
 
-    from app.core.db import database
-    from workers.liveness import WorkerBeat
-    from workers.runner import worker_name
+    from app.core.db import database  # noqa: PLC0415 heavy (pydantic, sqlalchemy): kept out of `fairway --help`, which imports every command module
+    from workers.liveness import WorkerBeat  # noqa: PLC0415 heavy (pydantic, sqlalchemy): kept out of `fairway --help`, which imports every command module
+    from workers.runner import worker_name  # noqa: PLC0415 heavy (pydantic, sqlalchemy): kept out of `fairway --help`, which imports every command module
 
     beat = WorkerBeat(database(settings), worker_name(), settings.queue, settings.heartbeat_interval_s,
                       state="warming").start()
@@ -269,10 +269,6 @@ def _starting_row(settings):
 def warm_before_jobs() -> None:
     """Compile the squat kernels before the pool takes jobs (two processes side by side; the worker's row
     says ``warming`` meanwhile: ``/healthz`` warming up); nothing when the cache is warm already."""
-    import time
-
-    from solvers.warmup import is_warm, warm
-
     if all(is_warm(g) for g in WARM_FIRST):  # the pool processes load them from the cache as they start
         return
     t = time.perf_counter()
@@ -304,8 +300,6 @@ def _start_worker(concurrency: int) -> subprocess.Popen:
 def _die_with_parent() -> None:  # pragma: no cover - runs in the child before exec
     """Linux: the worker gets SIGQUIT (cold shutdown) if ``fairway serve`` dies without stopping it."""
     try:
-        import ctypes
-
         PR_SET_PDEATHSIG = 1
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGQUIT)
     except (OSError, AttributeError):
@@ -348,9 +342,6 @@ class WorkerSupervisor:
     """
 
     def __init__(self, start, poll_s: float = 0.5):
-        import threading
-        import time
-
         self._start, self._poll_s, self._clock = start, poll_s, time.monotonic
         self._lock = threading.Lock()
         self._stop = threading.Event()
@@ -393,12 +384,9 @@ def _warm_api_checks() -> None:
     """The API checks a squat study's vessel and canal with the solver (``app.core.vessels.squat_solver_checks``):
     compile those hull kernels now, in a thread, rather than in the first submission (47.6 s on a fresh
     install, docs/performance.md). From the cache: about a second."""
-    import threading
-
     def run() -> None:
         try:
-            from solvers.squat.study import prepare
-            from solvers.warmup import SEED_CANAL, SEED_MESH, SEED_OFFSETS_M, SEED_VESSEL
+            from solvers.squat.study import prepare  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
             prepare(SEED_VESSEL, dict(SEED_CANAL), list(SEED_OFFSETS_M), 1.0, 5.0, 2.0, SEED_MESH)
         except Exception as exc:  # the first request then compiles them, as before
@@ -416,7 +404,7 @@ def _serve_api(app, args, n_api: int, stop_requested) -> bool:
     ``app.main:create_app``) accepting on it; it restarts a child that dies, and
     stops them all on SIGINT/SIGTERM.
     """
-    import uvicorn
+    import uvicorn  # noqa: PLC0415 heavy (uvicorn): kept out of `fairway --help`, which imports every command module
 
     if n_api == 1:
         server = uvicorn.Server(uvicorn.Config(app, host=args.host, port=args.port, log_level="info"))
@@ -426,7 +414,7 @@ def _serve_api(app, args, n_api: int, stop_requested) -> bool:
         except SystemExit:  # uvicorn exits when it cannot bind (it logged why)
             return False
         return server.started
-    from uvicorn.supervisors import Multiprocess
+    from uvicorn.supervisors import Multiprocess  # noqa: PLC0415 heavy (uvicorn): kept out of `fairway --help`, which imports every command module
 
     config = uvicorn.Config("app.main:create_app", factory=True, host=args.host, port=args.port,
                             workers=n_api, log_level="info")
@@ -444,8 +432,8 @@ def _serve_api(app, args, n_api: int, stop_requested) -> bool:
 def cmd_serve(args) -> int:
     settings = _settings()
     check_home(settings.home)
-    from app.main import create_app
-    from workers.reaper import Reaper
+    from app.main import create_app  # noqa: PLC0415 heavy (fastapi, pydantic, sqlalchemy): kept out of `fairway --help`, which imports every command module
+    from workers.reaper import Reaper  # noqa: PLC0415 heavy (pydantic): kept out of `fairway --help`, which imports every command module
 
     _upgrade_or_explain(settings.database_url_resolved)
     n_api = args.api_processes or settings.api_processes
@@ -480,7 +468,5 @@ def cmd_serve(args) -> int:
             rc = worker.stop()
             print(f"fairway serve: worker stopped (exit {rc})", file=sys.stderr)
     if not started and not stopping:
-        from app.cli import CLIError
-
         raise CLIError(f"the API could not start on {args.host}:{args.port}")
     return 0

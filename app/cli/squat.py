@@ -29,6 +29,9 @@ import json
 import math
 import time
 
+from app.cli import CLIError
+from app.cli.progress import ProgressBar
+
 METHODS = ("double_body", "free_surface", "lifting")
 #: (solver key, type, help) of the ``--free-surface-*`` options (``solvers.squat.shallow_water.ShallowWaterGrid``)
 FREE_SURFACE_OPTIONS = (
@@ -83,8 +86,6 @@ def free_surface_from_args(args) -> dict | None:
 
 
 def canal_from_args(args) -> dict:
-    from app.cli import CLIError
-
     if args.canal_section is not None:
         if args.canal_width_m is not None or args.depth_m is not None:
             raise CLIError("give --canal-section or --canal-width-m/--depth-m, not both")
@@ -107,8 +108,6 @@ def canal_from_args(args) -> dict:
 
 
 def _numbers(text: str, option: str) -> list[float]:
-    from app.cli import CLIError
-
     try:
         return [float(t) for t in text.split(",") if t.strip()]
     except ValueError:
@@ -116,7 +115,7 @@ def _numbers(text: str, option: str) -> list[float]:
 
 
 def _run(args) -> int:
-    from solvers.squat import run_squat_study
+    from solvers.squat import run_squat_study  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
     canal = canal_from_args(args)
     offsets = _numbers(args.offsets_m, "--offsets-m")
@@ -128,15 +127,12 @@ def _run(args) -> int:
     def progress(done, total):  # after each offset; a bar with time left for runs of several offsets
         if total > 1:
             if total not in bars:
-                from app.cli.progress import ProgressBar
-
                 bars[total] = ProgressBar(total)
                 bars[total].t0 = t_start  # the first offset's time (mesh, compilation) counts
             bars[total].show(done, f"squat: offset {done}/{total}")
 
     if args.allowable_curve is not None:
-        from app.cli import CLIError
-        from solvers.squat import allowable_speed_curve
+        from solvers.squat import allowable_speed_curve  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
         if args.required_ukc_m is None:
             raise CLIError("--allowable-curve needs --required-ukc-m")

@@ -37,6 +37,8 @@ from pathlib import Path
 
 from app.core.kinds import KINDS, TERMINAL_STATUSES, JobKind, JobStatus
 
+from . import CLIError
+
 TERMINAL = TERMINAL_STATUSES
 JOB_PATHS = {kind: spec.path for kind, spec in KINDS.items()}
 MAX_FILE_BYTES = 50 * 1024 * 1024
@@ -58,8 +60,6 @@ def register(subparsers) -> None:
 
 def read_requests(path: Path) -> list[dict]:
     """The file's requests as batch items ``{"kind", "request"}``."""
-    from . import CLIError
-
     if not path.is_file():
         raise CLIError(f"{path}: no such file")
     if path.stat().st_size > MAX_FILE_BYTES:
@@ -133,8 +133,6 @@ def _problem_text(resp) -> str:
 
 def submit(client, items: list[dict], *, batch_size: int, file_digest: str) -> list[dict]:
     """Post ``items`` in batches; return the created jobs in file order (``index``, ``id``, ``kind``, ``batch_id``)."""
-    from . import CLIError
-
     jobs: list[dict] = []
     for start in range(0, len(items), batch_size):
         chunk = items[start:start + batch_size]
@@ -152,8 +150,6 @@ def submit(client, items: list[dict], *, batch_size: int, file_digest: str) -> l
 def collect(client, jobs: list[dict], out: Path, *, poll_s: float, timeout_s: float | None,
             bar: ProgressBar, sleep=time.sleep, clock=time.monotonic) -> dict[str, dict]:
     """Poll until every job finished (or the timeout); write each finished job to ``out``. Returns id -> state."""
-    from . import CLIError
-
     out.mkdir(parents=True, exist_ok=True)
     states: dict[str, dict] = {}
     written: set[str] = set()
@@ -225,8 +221,6 @@ def write_summary(out: Path, jobs: list[dict], states: dict[str, dict]) -> list[
 def run(client, path: Path, out: Path, *, batch_size: int = 100, poll_s: float = 2.0,
         timeout_s: float | None = None, bar: ProgressBar | None = None, sleep=time.sleep) -> int:
     """The whole command against an httpx-like ``client`` (base URL and key set). Returns the exit code."""
-    from . import CLIError
-
     if batch_size < 1:
         raise CLIError("--batch-size: must be at least 1")
     if poll_s <= 0:
@@ -255,9 +249,7 @@ def run(client, path: Path, out: Path, *, batch_size: int = 100, poll_s: float =
 
 
 def _main(args: argparse.Namespace) -> int:
-    import httpx
-
-    from . import CLIError
+    import httpx  # noqa: PLC0415 heavy (httpx): kept out of `fairway --help`, which imports every command module
 
     if not args.key:
         raise CLIError("--key: an API key is required (or set FAIRWAY_API_KEY)")

@@ -32,7 +32,7 @@ def register(sub) -> None:
 
 
 def _run(args) -> int:
-    from solvers.transit import plan_transit
+    from solvers.transit import plan_transit  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
     t0 = time.monotonic()
 

@@ -14,6 +14,8 @@ from __future__ import annotations
 import json
 import sys
 
+from solvers.constants import RHO_SEA_WATER_KG_M3
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("vessel", help="inspect vessels: particulars, hydrostatics, panel meshes")
@@ -33,7 +35,7 @@ def register(subparsers) -> None:
 
 
 def _list(args) -> int:
-    from solvers.hull.vessel import CATALOGUE_DIR, catalogue_names
+    from solvers.hull.vessel import CATALOGUE_DIR, catalogue_names  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
     rows = []
     for name in catalogue_names():
@@ -55,13 +57,12 @@ def _list(args) -> int:
 
 def vessel_summary(vessel_ref, draft_m=None, kg_m=None, mesh="medium", export_mesh=None) -> dict:
     """The ``vessel show`` answer as a dict (also used by tests)."""
-    import numpy as np
+    import numpy as np  # noqa: PLC0415 heavy (numpy): kept out of `fairway --help`, which imports every command module
 
-    from solvers.constants import RHO_SEA_WATER_KG_M3
-    from solvers.hull.formats import write_mesh
-    from solvers.hull.hydrostatics import hydrostatics
-    from solvers.hull.panelling import MESH_DENSITIES, panel_wetted_hull
-    from solvers.hull.vessel import load_vessel
+    from solvers.hull.formats import write_mesh  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
+    from solvers.hull.hydrostatics import hydrostatics  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
+    from solvers.hull.panelling import MESH_DENSITIES, panel_wetted_hull  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
+    from solvers.hull.vessel import load_vessel  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
     v = load_vessel(vessel_ref)
     t = v.draft_m if draft_m is None else draft_m

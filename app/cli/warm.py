@@ -10,10 +10,12 @@ from __future__ import annotations
 import sys
 import time
 
+from solvers.warmup import GROUPS, warm
+
+from . import CLIError
+
 
 def register(subparsers) -> None:
-    from solvers.warmup import GROUPS
-
     p = subparsers.add_parser(
         "warm", help="compile the solver's kernels into the on-disk cache (first study of a fresh install: "
         "minutes of compilation, then under a second)")
@@ -24,10 +26,6 @@ def register(subparsers) -> None:
 
 
 def parse_groups(text: str) -> list[str]:
-    from solvers.warmup import GROUPS
-
-    from . import CLIError
-
     groups = [g.strip() for g in text.split(",") if g.strip()]
     bad = [g for g in groups if g not in GROUPS]
     if bad or not groups:
@@ -36,10 +34,6 @@ def parse_groups(text: str) -> list[str]:
 
 
 def cmd_warm(args) -> int:
-    from solvers.warmup import warm
-
-    from . import CLIError
-
     if args.jobs < 1:
         raise CLIError(f"--jobs: must be at least 1, got {args.jobs}")
     t = time.perf_counter()
