@@ -24,15 +24,20 @@ producer, :mod:`app.core.dispatch`).
 """
 from __future__ import annotations
 
+import logging
 import os
 import threading
 
 from celery import Celery
 from celery.signals import task_postrun, task_prerun, worker_process_init, worker_process_shutdown
 
+from app.core import db
 from app.core.broker import celery_config
+from app.core.db import database
 
 from .config import WorkerSettings, load_worker_settings
+from .liveness import WorkerBeat
+from .runner import worker_name
 
 
 def make_celery(settings: WorkerSettings | None = None) -> Celery:
@@ -51,10 +56,6 @@ def _fresh_connections(**_kwargs) -> None:  # pragma: no cover - runs in pool pr
     ``dispose(close=False)`` drops them from the child's pools without closing
     them (closing would end the parent's PostgreSQL sessions).
     """
-    import threading
-
-    from app.core import db
-
     # The parent's reaper thread may have held the cache lock at the moment of
     # the fork: the child's copy would stay locked forever. Take a fresh one.
     db._lock = threading.Lock()
@@ -72,10 +73,6 @@ _beat = None
 def _start_worker_beat(**_kwargs) -> None:  # pragma: no cover - runs in pool processes
     """Announce this pool process in ``workers`` and keep its row beating."""
     global _beat
-    from app.core.db import database
-
-    from .liveness import WorkerBeat
-    from .runner import worker_name
 
     settings = load_worker_settings()
     preload = os.environ.get(PRELOAD_ENV) == "1"
@@ -92,9 +89,7 @@ PRELOAD_ENV = "FAIRWAY_WORKER_PRELOAD"
 def _preload_kernels() -> None:  # pragma: no cover - runs in pool processes
     """Load the seed study's kernels from the on-disk cache (seconds) before the first job needs them;
     the process says ``warming`` meanwhile. A job arriving first waits for numba's compile lock only."""
-    import logging
-
-    from solvers.warmup import squat_study
+    from solvers.warmup import squat_study  # noqa: PLC0415 worker boot stays light: kernels load after the cache is warmed, while the beat says warming
 
     try:
         squat_study()

@@ -41,6 +41,8 @@ from app.core.db import Database, upsert
 from app.core.kinds import JobStatus
 from app.core.models import Job, SquatOffsetResult, utcnow
 
+from .liveness import held_by_dead, queue_stalled
+
 jobs = Job.__table__
 offset_results = SquatOffsetResult.__table__
 
@@ -230,8 +232,6 @@ def requeue_stale(db: Database, heartbeat_timeout_s: float, grace_s: float, queu
     every live process of ``queue`` has been idle for ``idle_for_s`` (its
     messages are gone). Returns (to dispatch, failed ids).
     """
-    from .liveness import held_by_dead, queue_stalled
-
     now = utcnow()
     stale_before = now - timedelta(seconds=heartbeat_timeout_s)
     stale = and_(jobs.c.status == JobStatus.RUNNING, jobs.c.heartbeat_at < stale_before)

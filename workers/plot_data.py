@@ -44,7 +44,12 @@ from typing import Any
 import numpy as np
 
 from app.core.db import upsert
-from app.core.models import PlotDatum
+from app.core.models import PlotDatum, utcnow
+from solvers.hull.panelling import MESH_DENSITIES, panel_wetted_hull
+from solvers.squat.double_body import check_wetted_mesh
+from solvers.transit import format_utc
+
+from .jobstate import jsonable
 
 HISTORY_REALISATION = 0
 HISTORY_STEP_S = 0.5
@@ -71,9 +76,6 @@ def _rounded(a, digits: int) -> list:
 def wetted_panels(vessel, mesh: str):
     """The solver's wetted panels of ``vessel`` at its draught (``run_squat_study``'s own
     panelling and clean-up, repeated: deterministic, ~0.1 s)."""
-    from solvers.hull.panelling import MESH_DENSITIES, panel_wetted_hull
-    from solvers.squat.double_body import check_wetted_mesh
-
     return check_wetted_mesh(panel_wetted_hull(vessel.hull.mesh, vessel.draft_m, n_panels=MESH_DENSITIES[mesh]))
 
 
@@ -124,8 +126,6 @@ def clearance_stride(n_departures: int, n_legs: int, max_cells: int = MAX_CLEARA
 def transit_clearance_payload(transit, evaluation: dict, max_cells: int = MAX_CLEARANCE_CELLS) -> dict[str, Any]:
     """The ``transit-clearance`` row from a :class:`solvers.transit.Transit` and its
     ``TransitPlan.evaluate()`` answer (``leg_min_net_ukc_m``: departures x legs)."""
-    from solvers.transit import format_utc
-
     net = np.asarray(evaluation["leg_min_net_ukc_m"], dtype=float)
     deps = np.asarray(evaluation["departures_s"], dtype=float)
     k = clearance_stride(len(deps), net.shape[1], max_cells)
@@ -145,10 +145,6 @@ def transit_clearance_payload(transit, evaluation: dict, max_cells: int = MAX_CL
 
 def write_row(conn, job_id: str, name: str, payload: dict) -> None:
     """Upsert the row (job_id, name) with ``payload`` (``conn`` in a transaction the caller fences)."""
-    from app.core.models import utcnow
-
-    from .jobstate import jsonable
-
     if len(name) > MAX_NAME_CHARS:
         raise ValueError(f"plot data name longer than {MAX_NAME_CHARS} characters: {name!r}")
     upsert(conn, PlotDatum.__table__, {"job_id": job_id, "name": name, "payload": jsonable(payload),
@@ -157,8 +153,6 @@ def write_row(conn, job_id: str, name: str, payload: dict) -> None:
 
 def save_rows(lease, rows: dict[str, dict]) -> None:
     """Upsert ``rows`` ({name: payload}) in one transaction fenced by the job's lease."""
-    from app.core.models import utcnow
-
     with lease.db.engine.begin() as conn:
         lease._fenced_update(conn, heartbeat_at=utcnow())
         for name, payload in rows.items():

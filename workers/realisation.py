@@ -12,6 +12,17 @@ from __future__ import annotations
 
 import logging
 
+from sqlalchemy.exc import SQLAlchemyError
+
+from app.core.campaigns import cache_dir
+from app.core.db import database
+from app.core.vessels import api_field
+from solvers.seakeeping.campaign import RAMP_S, run_campaign_realisation
+
+from .config import load_worker_settings
+from .heartbeat import Heartbeat
+from .jobstate import JobCancelled, Lease, LeaseLost
+from .plot_data import HISTORY_REALISATION, time_history_name, time_history_payload
 from .runner import Outcome
 from .seakeeping import job_campaign, save_realisation, stored_keys, wait
 
@@ -22,14 +33,6 @@ def run(job_id: str, attempt: int, worker: str, cell_index: int, realisation_ind
         soft_limit_s: int | None = None) -> str:
     """Realisation ``realisation_index`` of cell ``cell_index`` under attempt ``attempt`` of ``worker``;
     returns what happened (the chord member's result)."""
-    from sqlalchemy.exc import SQLAlchemyError
-
-    from app.core.db import database
-    from app.core.vessels import api_field
-
-    from .config import load_worker_settings
-    from .jobstate import JobCancelled, Lease, LeaseLost
-
     settings = load_worker_settings()
     lease = Lease(database(settings), job_id, int(attempt), worker)
     cell_index, realisation_index = int(cell_index), int(realisation_index)
@@ -61,12 +64,6 @@ def simulate(lease, campaign, cell_index: int, realisation_index: int, settings)
     meanwhile, and for realisation :data:`~workers.plot_data.HISTORY_REALISATION` its time-history
     ``plot_data`` row ({name: payload}; None for the others). Raises JobCancelled / LeaseLost when
     the heartbeat found the attempt lost."""
-    from app.core.campaigns import cache_dir
-    from solvers.seakeeping.campaign import RAMP_S, run_campaign_realisation
-
-    from .heartbeat import Heartbeat
-    from .plot_data import HISTORY_REALISATION, time_history_name, time_history_payload
-
     sims: list = []
     with Heartbeat(lease, settings.heartbeat_interval_s) as hb:
         record = run_campaign_realisation(campaign, cell_index, realisation_index, cache_dir=cache_dir(settings),

@@ -27,7 +27,15 @@ import threading
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
+from sqlalchemy import create_engine, text
+
+from app.core.broker import HARD_LIMIT_GRACE_S, embedded_broker_url, is_embedded
+from app.core.db import database
+from app.core.dispatch import DispatchError, send
+
 from .config import WorkerSettings, load_worker_settings
+from .jobstate import redispatch_due, requeue_stale
+from .liveness import forget_dead
 
 if TYPE_CHECKING:
     from sqlalchemy.engine import Engine
@@ -52,10 +60,6 @@ def prune_embedded_broker(settings: WorkerSettings) -> int:
     kombu's SQLAlchemy transport marks a delivered message invisible and never
     looks at it again (it does not re-deliver), so the rows only grow the file.
     """
-    from sqlalchemy import create_engine, text
-
-    from app.core.broker import embedded_broker_url
-
     url = embedded_broker_url(settings).removeprefix("sqla+")
     engine = _broker_engines.get(url)
     if engine is None:
@@ -77,13 +81,6 @@ def idle_for_s(settings: WorkerSettings) -> float:
 
 def reap_once(settings: WorkerSettings | None = None) -> ReapReport:
     """One scan of the jobs table; returns the ids it acted on."""
-    from app.core.broker import HARD_LIMIT_GRACE_S, is_embedded
-    from app.core.db import database
-    from app.core.dispatch import DispatchError, send
-
-    from .jobstate import redispatch_due, requeue_stale
-    from .liveness import forget_dead
-
     settings = settings or load_worker_settings()
     db = database(settings)
     report = ReapReport()

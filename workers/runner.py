@@ -30,7 +30,14 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from celery.exceptions import SoftTimeLimitExceeded
+from sqlalchemy import select
+
+from app.core.db import database
+from app.core.dispatch import DispatchError, send
 from app.core.kinds import JobStatus
+from app.core.models import Job
+from solvers.errors import InputError
 
 from .config import WorkerSettings, load_worker_settings
 from .heartbeat import Heartbeat
@@ -128,10 +135,6 @@ class Outcome:
         return True
 
     def _reason(self, exc: Exception) -> str:
-        from celery.exceptions import SoftTimeLimitExceeded
-
-        from solvers.errors import InputError
-
         at = f" ({self.where})" if self.where else ""
         place = self.where or self.stage
         if isinstance(exc, InputError):
@@ -148,11 +151,6 @@ class Outcome:
 def run_job(job_id: str, body: Body, *, task_id: str | None = None,
             settings: WorkerSettings | None = None) -> str:
     """Run one attempt of ``job_id``; return what happened (for the Celery result / logs)."""
-    from sqlalchemy import select
-
-    from app.core.db import database
-    from app.core.models import Job
-
     settings = settings or load_worker_settings()
     db = database(settings)
     got = claim(db, job_id, worker_name(), task_id, settings.heartbeat_timeout_s)
@@ -179,11 +177,6 @@ def run_job(job_id: str, body: Body, *, task_id: str | None = None,
 
 def _give_back(lease: Lease, job_id: str) -> None:
     """Shutdown: release the job and send it again so that the next worker starts it at once."""
-    from sqlalchemy import select
-
-    from app.core.dispatch import DispatchError, send
-    from app.core.models import Job
-
     try:
         lease.release()
         with lease.db.engine.connect() as conn:

@@ -58,9 +58,27 @@ import logging
 import time
 from typing import Any
 
-from app.core.db import upsert
-from app.core.kinds import JobStatus
+from celery import chord
+from sqlalchemy import func, select
+from sqlalchemy.exc import SQLAlchemyError
 
+from app.core.broker import HARD_LIMIT_GRACE_S
+from app.core.campaigns import cache_dir, load_request, realisation_time_limit_s
+from app.core.db import database, upsert
+from app.core.kinds import JobStatus
+from app.core.models import CampaignCell, CampaignRealisation, Job, utcnow
+from app.core.models import CampaignRealisation as R
+from app.core.vessels import api_field
+from solvers.errors import InputError
+from solvers.seakeeping.campaign import _model_for
+from solvers.seakeeping.version import engine_version
+from solvers.stats.campaign import campaign_limits, summarise_cell, table1_matrices
+
+from . import plot_data
+from .celery_app import QUEUE, app
+from .config import load_worker_settings
+from .heartbeat import Heartbeat
+from .jobstate import JobCancelled, Lease, LeaseLost, jsonable
 from .runner import DETACHED, JobContext, JobFailure, Outcome
 
 log = logging.getLogger(__name__)
@@ -80,9 +98,6 @@ def job_campaign(db, settings, job_id: str):
     """The job's validated :class:`solvers.seakeeping.campaign.Campaign`, cached in this process."""
     campaign = _CAMPAIGNS.get(job_id)
     if campaign is None:
-        from app.core.campaigns import load_request
-        from app.core.models import Job
-
         with db.session() as session:
             job = session.get(Job, job_id)
             if job is None:
@@ -96,18 +111,12 @@ def job_campaign(db, settings, job_id: str):
 
 def _this_engine(record_column):
     """SQL: the stored record was made by this engine (``solvers.seakeeping.version``)."""
-    from solvers.seakeeping.version import engine_version
-
     return record_column["engine_version"].as_string() == engine_version()
 
 
 def stored_keys(db, job_id: str) -> set[tuple[int, int]]:
     """(cell_index, realisation_index) of the job's realisations stored by this engine version; a
     row of another version (a job resumed after an upgrade) counts as missing and is recomputed."""
-    from sqlalchemy import select
-
-    from app.core.models import CampaignRealisation as R
-
     with db.engine.connect() as conn:
         rows = conn.execute(select(R.cell_index, R.realisation_index)
                             .where(R.job_id == job_id, _this_engine(R.record))).all()
@@ -124,13 +133,6 @@ def save_realisation(lease, cell_index: int, realisation_index: int, seed, recor
                      plot_rows: dict[str, dict] | None = None) -> None:
     """Upsert one realisation's row (and its ``plot_rows``, {name: payload} of ``plot_data``) and set
     the job's progress to the rows stored, in one transaction fenced by the lease."""
-    from sqlalchemy import func, select
-
-    from app.core.models import CampaignRealisation, utcnow
-
-    from . import plot_data
-    from .jobstate import jsonable
-
     table = CampaignRealisation.__table__
     values = {"job_id": lease.job_id, "cell_index": int(cell_index), "realisation_index": int(realisation_index),
               "seed": jsonable(seed), "record": jsonable(record), "created_at": utcnow()}
@@ -144,10 +146,6 @@ def save_realisation(lease, cell_index: int, realisation_index: int, seed, recor
 
 
 def _realisation_signature(job_id: str, lease, cell_index: int, realisation_index: int, soft_s: int):
-    from app.core.broker import HARD_LIMIT_GRACE_S
-
-    from .celery_app import QUEUE, app
-
     return app.signature(REALISATION_TASK,
                          args=[job_id, lease.attempt, lease.worker, cell_index, realisation_index, soft_s],
                          queue=QUEUE, soft_time_limit=soft_s, time_limit=soft_s + HARD_LIMIT_GRACE_S)
@@ -155,12 +153,6 @@ def _realisation_signature(job_id: str, lease, cell_index: int, realisation_inde
 
 def send_round(lease, campaign, settings, missing: list[tuple[int, int]], round_: int) -> None:
     """Send one chord: a task per missing realisation, then :func:`aggregate` (round ``round_``)."""
-    from celery import chord
-
-    from app.core.campaigns import realisation_time_limit_s
-
-    from .celery_app import QUEUE, app
-
     soft = realisation_time_limit_s(campaign.duration_s, settings)
     header = [_realisation_signature(lease.job_id, lease, c, r, soft) for c, r in missing]
     callback = app.signature(AGGREGATE_TASK, args=[lease.job_id, lease.attempt, lease.worker, round_], queue=QUEUE)
@@ -175,10 +167,6 @@ def send_round(lease, campaign, settings, missing: list[tuple[int, int]], round_
 
 
 def _job_time_limit_s(lease) -> int:
-    from sqlalchemy import select
-
-    from app.core.models import Job
-
     with lease.db.engine.connect() as conn:
         return int(conn.execute(select(Job.time_limit_s).where(Job.id == lease.job_id)).scalar_one())
 
@@ -186,15 +174,6 @@ def _job_time_limit_s(lease) -> int:
 def summarise(lease, campaign) -> dict[str, Any]:
     """Cell summaries (upserted into ``campaign_cells``), limits and matrices from the stored realisations,
     all of this engine version (JobFailure otherwise: never pooled across versions)."""
-    from sqlalchemy import select
-
-    from app.core.models import CampaignCell, utcnow
-    from app.core.models import CampaignRealisation as R
-    from solvers.seakeeping.version import engine_version
-    from solvers.stats.campaign import campaign_limits, summarise_cell, table1_matrices
-
-    from .jobstate import jsonable
-
     t0 = time.perf_counter()
     with lease.db.engine.connect() as conn:
         rows = conn.execute(select(R.cell_index, R.realisation_index, R.record).where(R.job_id == lease.job_id)
@@ -235,16 +214,11 @@ def summarise(lease, campaign) -> dict[str, Any]:
 
 def run(ctx: JobContext):
     """Coordinator: check the campaign, warm the hydrodynamic cache, send the chord (module docstring)."""
-    from app.core.db import database
-    from solvers.errors import InputError
-
     db = database(ctx.settings)
     _CAMPAIGNS.pop(ctx.job_id, None)  # a new attempt reads the row afresh
     try:
         campaign = job_campaign(db, ctx.settings, ctx.job_id)
     except InputError as exc:
-        from app.core.vessels import api_field
-
         raise InputError(api_field(exc.field), exc.rule) from exc
     total = campaign.n_realisations
     missing = missing_realisations(db, ctx.job_id, campaign)
@@ -261,9 +235,6 @@ def run(ctx: JobContext):
 def _warm_hydrodynamics(ctx: JobContext, campaign, missing) -> None:
     """Build the model of each loading still to run once, so that its hydrodynamic database is on disk
     before the realisation tasks (in other processes) need it."""
-    from app.core.campaigns import cache_dir
-    from solvers.seakeeping.campaign import _model_for
-
     kgs = sorted({campaign.cell(c).kg_m for c, _ in missing})
     for i, kg in enumerate(kgs):
         _model_for(campaign, kg, cache_dir(ctx.settings))
@@ -276,10 +247,6 @@ def _warm_hydrodynamics(ctx: JobContext, campaign, missing) -> None:
 def wait(lease, outcome: str) -> str:
     """This task is done and the campaign goes on in queued tasks: mark it waiting (``Lease.wait``),
     so that a long queue ahead of them costs no attempt; return ``outcome``."""
-    from sqlalchemy.exc import SQLAlchemyError
-
-    from .jobstate import JobCancelled, LeaseLost
-
     try:
         lease.wait()
     except (JobCancelled, LeaseLost):
@@ -293,13 +260,6 @@ def wait(lease, outcome: str) -> str:
 
 def aggregate(job_id: str, attempt: int, worker: str, round_: int) -> str:
     """Chord callback: finish the campaign, or send the missing realisations again (module docstring)."""
-    from app.core.db import database
-    from app.core.vessels import api_field
-
-    from .config import load_worker_settings
-    from .heartbeat import Heartbeat
-    from .jobstate import Lease
-
     settings = load_worker_settings()
     db = database(settings)
     lease = Lease(db, job_id, int(attempt), worker)

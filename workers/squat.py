@@ -11,10 +11,18 @@ into ``jobs.result``.
 """
 from __future__ import annotations
 
+import logging
+import math
 from typing import Any
 
+from app.core.canal import canal_for_solver
+from app.core.db import database
+from app.core.models import Job
+from app.core.vessels import api_field, load_job_vessel
 from solvers.errors import InputError
+from solvers.squat import run_squat_study
 
+from .plot_data import save_rows, squat_panel_rows, wetted_panels
 from .runner import JobContext, JobFailure
 
 #: Quantities every offset's result must give as finite numbers (the keel clearances and the
@@ -27,10 +35,6 @@ FINITE_RESULTS = ("F1_N", "F2_N", "F3_N", "F4_Nm", "F5_Nm", "F6_Nm", "sinkage_m"
 def resolve_vessel(ctx: JobContext):
     """The loaded vessel the request names (``app.core.vessels.load_job_vessel``: a catalogue
     vessel, or the organisation's own vessel with its uploaded mesh)."""
-    from app.core.db import database
-    from app.core.models import Job
-    from app.core.vessels import load_job_vessel
-
     with database(ctx.settings).session() as session:
         job = session.get_one(Job, ctx.job_id)
         return load_job_vessel(session, job, ctx.settings)
@@ -38,8 +42,6 @@ def resolve_vessel(ctx: JobContext):
 
 def solver_arguments(ctx: JobContext) -> dict[str, Any]:
     """Keyword arguments of ``run_squat_study`` (without ``progress``) from the request."""
-    from app.core.canal import canal_for_solver
-
     req = ctx.request
     return {
         "vessel": resolve_vessel(ctx),
@@ -58,16 +60,12 @@ def solver_arguments(ctx: JobContext) -> dict[str, Any]:
 
 def run(ctx: JobContext) -> dict[str, Any]:
     """Run the study, store each offset's result, return the rest of the solver's answer."""
-    from solvers.squat import run_squat_study
-
     kwargs = solver_arguments(ctx)
     offsets_m = kwargs["offsets_m"]
     ctx.progress(0, len(offsets_m))
     try:  # panels for the pressure figure (free-surface and lifting studies give none: no pressure figure)
         answer = run_squat_study(**kwargs, progress=ctx.progress, include_panels=True)
     except InputError as exc:  # name the field as the request does (offsets_m.2, speeds_m_s.0)
-        from app.core.vessels import api_field
-
         raise InputError(api_field(exc.field), exc.rule) from exc
     results = answer.get("results")
     if not isinstance(results, list) or len(results) != len(offsets_m):
@@ -87,8 +85,6 @@ def check_finite(results: list[dict]) -> None:
     """JobFailure naming the first quantity of :data:`FINITE_RESULTS` an offset's result, or one of
     its ``at_speeds`` rows, gives as null (the solver's JSON for NaN or infinity): a study must not
     succeed with it."""
-    import math
-
     for i, payload in enumerate(results):
         rows = [(f"offsets_m.{i}", payload)]
         rows += [(f"offsets_m.{i} and speeds_m_s.{j}", row) for j, row in enumerate(payload.get("at_speeds") or ())]
@@ -104,10 +100,6 @@ def check_finite(results: list[dict]) -> None:
 def _save_panels(ctx: JobContext, vessel, mesh: str, offsets_m, panels) -> None:
     """Store the panels and per-offset Cp for the pressure figure; a mismatch is logged, never
     fails the study (the figure then answers plot-unavailable)."""
-    import logging
-
-    from .plot_data import save_rows, squat_panel_rows, wetted_panels
-
     if not panels:
         return
     try:

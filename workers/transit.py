@@ -15,19 +15,26 @@ solves, timings, counts) to ``jobs.result``, all in one fenced transaction.
 """
 from __future__ import annotations
 
+import time
 from typing import Any
 
-from solvers.errors import InputError
+import numpy as np
+from sqlalchemy import delete
 
+from app.core.db import database
+from app.core.models import Job, PlotDatum, TransitDeparture, utcnow
+from app.core.transits import cache_dir, transit_source
+from app.core.vessels import api_field
+from solvers.errors import InputError
+from solvers.transit import TransitPlan
+
+from .jobstate import jsonable
+from .plot_data import transit_clearance_payload, write_row
 from .runner import JobContext
 
 
 def solver_source(ctx: JobContext) -> dict[str, Any]:
     """The definition ``load_transit`` takes, the vessel resolved (``app.core.transits.transit_source``)."""
-    from app.core.db import database
-    from app.core.models import Job
-    from app.core.transits import transit_source
-
     with database(ctx.settings).session() as session:
         job = session.get_one(Job, ctx.job_id)
         return transit_source(session, job.org_id, dict(job.request), ctx.settings)
@@ -44,13 +51,6 @@ def summary(answer: dict[str, Any]) -> dict[str, Any]:
 
 def run(ctx: JobContext) -> dict[str, Any]:
     """Solve the plan's legs (or read them from the cache), evaluate every departure, store them."""
-    import time
-
-    from app.core.transits import cache_dir
-    from solvers.transit import TransitPlan
-
-    from .plot_data import transit_clearance_payload
-
     source = solver_source(ctx)
     t0 = time.perf_counter()
     try:
@@ -58,8 +58,6 @@ def run(ctx: JobContext) -> dict[str, Any]:
                            legs_progress=ctx.progress)
         answer = plan.result()
     except InputError as exc:  # name the field as the request does (route.2.speed_m_s)
-        from app.core.vessels import api_field
-
         raise InputError(api_field(exc.field), exc.rule) from exc
     answer["timings_s"]["total"] = time.perf_counter() - t0
     ev = plan.evaluate()
@@ -71,8 +69,6 @@ def run(ctx: JobContext) -> dict[str, Any]:
 def add_window_clearances(answer: dict[str, Any], evaluation: dict) -> None:
     """Each leg's ``window_min_net_ukc_m`` and ``window_max_net_ukc_m``: the lowest and highest over
     the departures of the leg's minimum static net clearance (m; null where not solvable)."""
-    import numpy as np
-
     net = np.asarray(evaluation["leg_min_net_ukc_m"], dtype=float)
     for j, leg in enumerate(answer["legs"]):
         col = net[:, j]
@@ -83,13 +79,6 @@ def add_window_clearances(answer: dict[str, Any], evaluation: dict) -> None:
 
 def save(ctx: JobContext, departures: list[dict], clearance: dict) -> None:
     """Replace the job's departure rows and its clearance row, fenced by the lease."""
-    from sqlalchemy import delete
-
-    from app.core.models import PlotDatum, TransitDeparture, utcnow
-
-    from .jobstate import jsonable
-    from .plot_data import write_row
-
     table = TransitDeparture.__table__
     rows = [{"job_id": ctx.job_id, "departure_index": i, "go": bool(d["go"]), "payload": jsonable(d)}
             for i, d in enumerate(departures)]
