@@ -84,7 +84,7 @@ def squat_panel_rows(wet, offsets_m, by_offset: list[dict]) -> dict[str, dict]:
     ``["panels"]["by_offset"]``). ValueError if a Cp list does not match the panels."""
     rows = {SQUAT_PANELS: {"frame": "water", "vertices_m": _rounded(wet.vertices, 3),
                            "faces": np.asarray(wet.faces, dtype=int).tolist()}}
-    for i, (y, p) in enumerate(zip(offsets_m, by_offset)):
+    for i, (y, p) in enumerate(zip(offsets_m, by_offset, strict=False)):
         cp = np.asarray(p["cp"], dtype=float)
         if cp.shape != (wet.n_panels,):
             raise ValueError(f"offset {i}: {cp.size} Cp values for {wet.n_panels} panels")
@@ -135,7 +135,7 @@ def transit_clearance_payload(transit, evaluation: dict, max_cells: int = MAX_CL
         "stride": k,
         "departures_utc": [format_utc(deps[i]) for i in idx],
         "legs": [{"name": leg.name, "length_m": leg.length_m, "start_m": float(s0)}
-                 for leg, s0 in zip(transit.legs, starts)],
+                 for leg, s0 in zip(transit.legs, starts, strict=False)],
         "min_net_ukc_m": [_rounded(net[idx, j], 3) for j in range(net.shape[1])],
         "criterion_min_net_ukc_m": transit.min_net_ukc_m,
     }

@@ -192,7 +192,7 @@ def summarise(lease, campaign) -> dict[str, Any]:
     table = CampaignCell.__table__
     with lease.db.engine.begin() as conn:
         lease._fenced_update(conn, heartbeat_at=utcnow())
-        for cell, s in zip(campaign.cells, summaries):
+        for cell, s in zip(campaign.cells, summaries, strict=True):
             upsert(conn, table, {"job_id": lease.job_id, "cell_index": cell.index, "kg_m": cell.kg_m,
                                  "hs_m": cell.hs_m, "tz_s": cell.tz_s, "heading_deg": cell.heading_deg,
                                  "summary": jsonable(s)}, ["job_id", "cell_index"])

@@ -74,7 +74,7 @@ def run(ctx: JobContext) -> dict[str, Any]:
             f"for {len(offsets_m)} offsets"
         )
     check_finite(results)
-    for i, (offset_m, payload) in enumerate(zip(offsets_m, results)):
+    for i, (offset_m, payload) in enumerate(zip(offsets_m, results, strict=True)):
         ctx.lease.save_offset_result(i, offset_m, payload)
     _save_panels(ctx, kwargs["vessel"], kwargs["mesh"], offsets_m, answer.pop("panels", None))
     ctx.progress(len(offsets_m), len(offsets_m))

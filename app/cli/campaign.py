@@ -283,9 +283,10 @@ def _print_text(out: dict) -> None:
     for m in out["tables"]:
         name = m["table"] if f"KG {m['kg_m']:g} m" in m["table"] else f"{m['table']} (KG {m['kg_m']:g} m)"
         print(f"{name}: Z_re [m] / phi_e [deg] / V_m [m^3]")
-        head = "".join(f"{'(%g, %g)' % (col['hs_m'], col['tz_s']):>22s}" for col in m["columns"])
+        cols = (f"({col['hs_m']:g}, {col['tz_s']:g})" for col in m["columns"])
+        head = "".join(f"{c:>22s}" for c in cols)
         print(f"{'beta [deg]':>10s}{head}")
-        for h, line in zip(m["rows_heading_deg"], m["cells"]):
+        for h, line in zip(m["rows_heading_deg"], m["cells"], strict=False):
             print(f"{h:>10g}" + "".join(f"{x['text']:>22s}" for x in line))
         caps = sorted({x["deck_capacity_m3"] for line in m["cells"] for x in line if x.get("vm_exceeds_deck_capacity")})
         if caps:

@@ -147,7 +147,7 @@ def hydro_seconds(transit) -> float:
 
 def transit_time_limit_s(transit, settings: Settings) -> int:
     """``jobs.time_limit_s`` of a plan, s (module docstring)."""
-    units = sum(n * squat_level_work(transit, leg) for n, leg in zip(squat_solves(transit), transit.legs))
+    units = sum(n * squat_level_work(transit, leg) for n, leg in zip(squat_solves(transit), transit.legs, strict=True))
     # the maximum draught re-plans the whole route at up to MAX_RESOLVES draughts, each as costly as the plan
     plans = 1 + (MAX_RESOLVES if transit.max_draught_departure_s is not None else 0)
     t = settings.job_base_time_s + plans * (settings.job_time_per_unit_s * units + hydro_seconds(transit))

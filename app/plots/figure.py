@@ -294,7 +294,7 @@ def draw(data: PlotData, *, width_in: float | None = None, height_in: float = 4.
         if data.share_x and axes and not panel.sectors:
             kw["sharex"] = axes[0]
         axes.append(fig.add_subplot(n_rows, n_cols, i + 1, **kw))
-    for i, (ax, panel) in enumerate(zip(axes, data.panels)):
+    for i, (ax, panel) in enumerate(zip(axes, data.panels, strict=True)):
         last_row = i >= n - n_cols
         if panel.sectors:
             _draw_sectors(fig, ax, panel.sectors, panel.title)
@@ -403,7 +403,7 @@ def _draw_mesh(fig: Figure, ax, m: Mesh) -> None:
 def _draw_sectors(fig: Figure, ax, c: Sectors, title: str) -> None:
     width = math.radians(c.width_deg)
     for r, row in enumerate(c.categories):
-        for a, cat in zip(c.angles_deg, row):
+        for a, cat in zip(c.angles_deg, row, strict=False):
             if cat is None:
                 continue
             ax.bar(math.radians(a), 1.0, width=width, bottom=r + 1, color=c.colors[cat], edgecolor="white",

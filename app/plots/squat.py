@@ -320,7 +320,7 @@ def sinkage_speed_data(result: dict, request: dict | None = None, *, quantity: s
         y = float(r["offset_m"])
         s1 = float(r[key])
         lin = tuple(s1 * view.scale(u) for u in speeds)
-        fac = tuple(v * view.factor(u) for v, u in zip(lin, speeds))
+        fac = tuple(v * view.factor(u) for v, u in zip(lin, speeds, strict=True))
         linear.append(Series(f"{FAIRWAY}, offset {y:g} m", tuple(speeds), lin, FAIRWAY, color=_color(i)))
         shallow.append(Series(f"{FAIRWAY}, offset {y:g} m", tuple(speeds), fac, FAIRWAY, color=_color(i)))
     kmin = view.required_ukc_m

@@ -40,7 +40,7 @@ def _edges(x: list[float]) -> list[float]:
     """Cell edges around sample points: midway between them, half a step beyond the ends."""
     if len(x) == 1:
         return [x[0] - 0.5 / 6, x[0] + 0.5 / 6]  # one departure: a 10-minute cell
-    mids = [0.5 * (a + b) for a, b in zip(x, x[1:])]
+    mids = [0.5 * (a + b) for a, b in zip(x, x[1:], strict=False)]
     return [x[0] - (mids[0] - x[0])] + mids + [x[-1] + (x[-1] - mids[-1])]
 
 
@@ -56,7 +56,7 @@ def clearance_data(payload: dict[str, Any], name: str = "") -> PlotData:
     _, x = _hours(deps)
     y_edges = [leg["start_m"] / 1000.0 for leg in legs] + [(legs[-1]["start_m"] + legs[-1]["length_m"]) / 1000.0]
     ticks = tuple((0.5 * (a + b), f"{leg['name'][:24]}\n{a:.4g}-{b:.4g} km")
-                  for a, b, leg in zip(y_edges, y_edges[1:], legs))
+                  for a, b, leg in zip(y_edges, y_edges[1:], legs, strict=False))
     crit = payload.get("criterion_min_net_ukc_m")
     mesh = Mesh(tuple(_edges(x)), tuple(y_edges), tuple(tuple(r) for r in net), "leg's minimum net clearance", "m",
                 STATIC, cmap="RdYlGn", center=crit, y_ticks=ticks)
