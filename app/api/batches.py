@@ -84,8 +84,10 @@ def create_batch(
     return response
 
 
-@router.get("/{batch_id}", response_model=BatchOut, summary="A batch's jobs and their states", responses=responses(401, 404))
-def get_batch(batch_id: str, principal: Principal = Depends(current_principal), session: Session = Depends(get_session)):
+@router.get("/{batch_id}", response_model=BatchOut, summary="A batch's jobs and their states",
+            responses=responses(401, 404))
+def get_batch(batch_id: str, principal: Principal = Depends(current_principal),
+              session: Session = Depends(get_session)):
     batch = session.get(Batch, batch_id)
     if batch is None or batch.org_id != principal.org_id:
         raise Problem(404, f"no batch with id {batch_id!r}")

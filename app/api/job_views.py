@@ -106,10 +106,12 @@ def add_job_views(router: APIRouter, kind: JobKind) -> None:
     async def list_(
         request: Request,
         status: StatusFilter | None = Query(default=None),
-        vessel: str | None = Query(default=None, max_length=200, description="Catalogue name or vessel id as submitted"),
+        vessel: str | None = Query(default=None, max_length=200,
+                                   description="Catalogue name or vessel id as submitted"),
         created_after: Annotated[IsoDateTime, Query(description="ISO 8601 with time zone")] = None,
         created_before: Annotated[IsoDateTime, Query(description="ISO 8601 with time zone")] = None,
-        page_token: str | None = Query(default=None, max_length=500, description="next_page_token of the previous page"),
+        page_token: str | None = Query(default=None, max_length=500,
+                                       description="next_page_token of the previous page"),
         size: int = Depends(page_size),
         key: str | None = Depends(api_key_header),
     ):

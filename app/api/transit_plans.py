@@ -106,7 +106,8 @@ def leg_rows(result: dict[str, Any]) -> list[dict[str, Any]]:
     rows = []
     for i, leg in enumerate(result.get("legs") or []):
         sq = leg.get("squat") or {}
-        solved = [(z, r) for z, r in zip(sq.get("levels_m") or [], sq.get("results") or [], strict=False) if "refused" not in r]
+        solved = [(z, r) for z, r in zip(sq.get("levels_m") or [], sq.get("results") or [], strict=False)
+                  if "refused" not in r]
         row = {"index": i, **{k: leg.get(k) for k in LEG_COLUMNS[1:12] if k in leg},
                "squat_method": sq.get("method"), "squat_mesh": sq.get("mesh"),
                "squat_levels_m": [z for z, _ in solved]}

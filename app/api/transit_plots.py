@@ -46,7 +46,8 @@ def _add_routes(fmt: str) -> None:
         row = session.get(PlotDatum, (job.id, PlotDatum.TRANSIT_CLEARANCE))
         if row is None:
             raise Problem(409, f"transit plan {job.id} stored no clearance per leg (run by a worker that did not "
-                               "store plot data)", slug="plot-unavailable", title="Figure not available for this result")
+                               "store plot data)", slug="plot-unavailable",
+                          title="Figure not available for this result")
         name = (job.result or {}).get("transit", "")
         return image(plot_bytes(lambda: clearance_data(row.payload, name), fmt), fmt)
 

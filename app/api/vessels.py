@@ -135,7 +135,8 @@ def list_vessels(
     summary="One of your vessels (or a catalogue vessel by name)",
     responses=responses(401, 404, 503),
 )
-def get_vessel(vessel_id: str, principal: Principal = Depends(current_principal), session: Session = Depends(get_session)):
+def get_vessel(vessel_id: str, principal: Principal = Depends(current_principal),
+               session: Session = Depends(get_session)):
     row = vessels.get_own_vessel(session, principal.org_id, vessel_id)
     if row is not None:
         return vessels.vessel_out(row)
@@ -144,7 +145,8 @@ def get_vessel(vessel_id: str, principal: Principal = Depends(current_principal)
     raise vessels.not_found(vessel_id)
 
 
-@router.get("/v1/catalogue/vessels", response_model=CatalogueList, summary="The built-in vessels", responses=responses(401))
+@router.get("/v1/catalogue/vessels", response_model=CatalogueList, summary="The built-in vessels",
+            responses=responses(401))
 def list_catalogue(principal: Principal = Depends(current_principal)):
     return {"items": [{"name": n, "href": f"/v1/catalogue/vessels/{n}"} for n in vessels.catalogue_names()]}
 

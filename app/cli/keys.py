@@ -77,5 +77,6 @@ def _list(args: argparse.Namespace) -> int:
         print(f"{'id':32}  {'prefix':12}  {'organisation':20}  {'created':25}  revoked")
         for key, org in rows:
             revoked = key.revoked_at.isoformat(timespec="seconds") if key.revoked_at else "-"
-            print(f"{key.id:32}  {key.prefix:12}  {org[:20]:20}  {key.created_at.isoformat(timespec='seconds'):25}  {revoked}")
+            created = key.created_at.isoformat(timespec="seconds")
+            print(f"{key.id:32}  {key.prefix:12}  {org[:20]:20}  {created:25}  {revoked}")
     return 0

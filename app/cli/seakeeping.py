@@ -147,5 +147,6 @@ def _rao(args) -> int:
         print()
     else:
         for row in raos:
-            print(f"{row['period_s']:6.2f} s {row['dof']:6s} td {row['time_domain']:.4g}  fd {row['frequency_domain']:.4g}")
+            print(f"{row['period_s']:6.2f} s {row['dof']:6s} td {row['time_domain']:.4g}  "
+                  f"fd {row['frequency_domain']:.4g}")
     return 0

@@ -59,8 +59,10 @@ def register(subparsers) -> None:
     p.add_argument("--speeds-m-s", default=None, metavar="U1,U2,...",
                    help="comma-separated speeds, m/s: sinkage, trim, corners and keel clearance at each (same solve)")
     p.add_argument("--gm-m", type=float, default=None, help="metacentric height, m (default: the vessel's)")
-    p.add_argument("--required-ukc-m", type=float, default=None, help="minimum keel clearance, m: adds the allowable speed")
-    p.add_argument("--mesh", choices=("coarse", "medium", "fine"), default="medium", help="panel density (default medium)")
+    p.add_argument("--required-ukc-m", type=float, default=None,
+                   help="minimum keel clearance, m: adds the allowable speed")
+    p.add_argument("--mesh", choices=("coarse", "medium", "fine"), default="medium",
+                   help="panel density (default medium)")
     p.add_argument("--allowable-curve", type=int, default=None, metavar="N",
                    help="with --required-ukc-m: allowable speed on N offsets from the centre line to the wall "
                         "clearance limit (hull side >= B/4 from the wall; replaces --offsets-m)")
@@ -161,7 +163,8 @@ def _run(args) -> int:
               f"{out['n_wake_panels']} panels in {out['n_wake_strips']} strips over {out['wake_length_m']:.4g} m; "
               "cf: cross-flow drag (apart from the potential F2, F6, Y', N'), tot: their sum")
     cols = [("offset_m", "y [m]", 1, "8.1f"), ("F2_N", "F2 [kN]", 1e-3, "9.3f"), ("F3_N", "F3 [MN]", 1e-6, "8.4f"),
-            ("F4_Nm", "F4 [MNm]", 1e-6, "9.4f"), ("F5_Nm", "F5 [MNm]", 1e-6, "9.3f"), ("F6_Nm", "F6 [MNm]", 1e-6, "9.3f"),
+            ("F4_Nm", "F4 [MNm]", 1e-6, "9.4f"), ("F5_Nm", "F5 [MNm]", 1e-6, "9.3f"),
+            ("F6_Nm", "F6 [MNm]", 1e-6, "9.3f"),
             ("sinkage_m", "s [mm]", 1e3, "8.2f"), ("trim_rad", "t [urad]", 1e6, "9.2f"),
             ("heel_rad", "phi[urad]", 1e6, "9.2f"), ("sinkage_max_m", "smax[mm]", 1e3, "9.2f"),
             ("keel_clearance_m", "K [m]", 1, "7.3f"), ("shallow_water_factor", "Tuck f", 1, "7.4f")]

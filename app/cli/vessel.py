@@ -27,7 +27,8 @@ def register(subparsers) -> None:
     sh.add_argument("vessel", metavar="NAME|FILE", help="catalogue name or vessel JSON file")
     sh.add_argument("--draft-m", type=float, default=None, help="midship draught, m (default: design draught)")
     sh.add_argument("--kg-m", type=float, default=None, help="centre of gravity above keel, m (overrides the file)")
-    sh.add_argument("--mesh", choices=("coarse", "medium", "fine"), default="medium", help="panel density (default medium)")
+    sh.add_argument("--mesh", choices=("coarse", "medium", "fine"), default="medium",
+                    help="panel density (default medium)")
     sh.add_argument("--export-mesh", default=None, metavar="FILE", help="write the wetted panel mesh (.stl or .gdf)")
     sh.add_argument("--json", action="store_true", help="print one JSON object")
     sh.set_defaults(func=_show)

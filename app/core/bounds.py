@@ -20,7 +20,8 @@ MAX_INTEGER = 2**64 - 1
 
 
 def check_json_values(value: Any, field: str = "") -> None:
-    """InputError (a 422) naming the dotted ``field`` of the first value out of bounds (iterative: no recursion limit)."""
+    """InputError (a 422) naming the dotted ``field`` of the first value out of bounds
+    (iterative: no recursion limit)."""
     stack = [(field, value)]
     while stack:
         where, v = stack.pop()

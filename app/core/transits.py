@@ -124,7 +124,8 @@ def check_legs_squat(transit) -> None:
                     transit.squat.mesh, transit.squat.method)
         except InputError as exc:
             sub = {"speed_m_s": "speed_m_s", "offsets_m[0]": "offset_m"}.get(exc.field, exc.field)
-            raise InputError(f"{p}.{sub}", f"leg {leg.name!r} at the highest tide level ({top:g} m): {exc.rule}") from None
+            raise InputError(f"{p}.{sub}",
+                             f"leg {leg.name!r} at the highest tide level ({top:g} m): {exc.rule}") from None
 
 
 def squat_level_work(transit, leg) -> float:

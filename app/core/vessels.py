@@ -180,7 +180,8 @@ def mesh_path(settings: Settings, ref: dict[str, str]) -> Path:
     return settings.meshes_dir / sha / f"mesh{ext}"
 
 
-def definition_for_solver(definition: dict[str, Any], settings: Settings, mesh_file: Path | None = None) -> dict[str, Any]:
+def definition_for_solver(definition: dict[str, Any], settings: Settings,
+                          mesh_file: Path | None = None) -> dict[str, Any]:
     """The stored definition with its mesh reference turned into the stored file's path
     (or ``mesh_file``: an upload being checked)."""
     out = dict(definition)

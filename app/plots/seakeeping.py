@@ -159,7 +159,8 @@ def weibull_data(cell: dict, maxima) -> PlotData:
     # a shape xi < 1 makes the pdf infinite at V = 0: keep the axis to the bars (and curves past the first bin)
     # (the pdf curves have no gaps: the None test only narrows Series.y)
     tallest = max(float(dens.max()),
-                  *(max(y for v_, y in zip(s.x, s.y, strict=False) if v_ >= width and y is not None) for s in series[1:]))
+                  *(max(y for v_, y in zip(s.x, s.y, strict=False) if v_ >= width and y is not None)
+                    for s in series[1:]))
     top = 1.25 * tallest
     clipped = any(max(y for y in s.y if y is not None) > top for s in series[1:])
     panel = Panel(f"{x.size} maxima of separate water-on-deck occurrences, {cell.get('n_realisations', '?')} "

@@ -18,7 +18,8 @@ EXAMPLE_TRANSIT: dict[str, Any] = {
     "draught_fore_m": 16.8, "draught_aft_m": 17.2, "gm_m": 5.0,
     "squat": {"method": "double_body", "mesh": "coarse", "tide_step_m": 0.5},
     "tide": {"harmonic": {"mean_level_m": 2.0, "epoch_utc": "2027-03-01T00:00:00Z",
-                          "constituents": [{"name": "M2", "amplitude_m": 1.6, "period_h": 12.4206, "phase_deg": 40.0}]}},
+                          "constituents": [{"name": "M2", "amplitude_m": 1.6, "period_h": 12.4206,
+                                            "phase_deg": 40.0}]}},
     "route": [
         {"name": "outer approach", "length_m": 15000, "speed_m_s": 6.0, "allowance_m": 0.5,
          "canal": {"width_m": 2000, "depth_m": 19.3},

@@ -11,7 +11,8 @@ class VesselOut(BaseModel):
     id: str = Field(description="Vessel id, or the catalogue name for a built-in vessel")
     name: str
     source: Literal["organisation", "catalogue"]
-    definition: dict[str, Any] = Field(description="Vessel definition (docs/vessel-format.md); an uploaded mesh appears as hull.mesh = {sha256, ext}")
+    definition: dict[str, Any] = Field(description="Vessel definition (docs/vessel-format.md); an uploaded mesh "
+                                                   "appears as hull.mesh = {sha256, ext}")
     hydrostatics: dict[str, Any] | None = Field(
         description="Hydrostatics at the design draught, as solvers.hull.hydrostatics returns them; null for a "
         "catalogue vessel that is not available on this server")
