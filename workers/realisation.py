@@ -17,7 +17,8 @@ from sqlalchemy.exc import SQLAlchemyError
 from app.core.campaigns import cache_dir
 from app.core.db import database
 from app.core.vessels import api_field
-from solvers.seakeeping.campaign import RAMP_S, run_campaign_realisation
+from solvers.seakeeping import campaign as campaign_lib
+from solvers.seakeeping.campaign import RAMP_S
 
 from .config import load_worker_settings
 from .heartbeat import Heartbeat
@@ -66,8 +67,9 @@ def simulate(lease, campaign, cell_index: int, realisation_index: int, settings)
     the heartbeat found the attempt lost."""
     sims: list = []
     with Heartbeat(lease, settings.heartbeat_interval_s) as hb:
-        record = run_campaign_realisation(campaign, cell_index, realisation_index, cache_dir=cache_dir(settings),
-                                          on_result=sims.append if realisation_index == HISTORY_REALISATION else None)
+        on_result = sims.append if realisation_index == HISTORY_REALISATION else None
+        record = campaign_lib.run_campaign_realisation(campaign, cell_index, realisation_index,
+                                                       cache_dir=cache_dir(settings), on_result=on_result)
         hb.check()
     if not sims:
         return record, None

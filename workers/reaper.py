@@ -29,9 +29,9 @@ from typing import TYPE_CHECKING
 
 from sqlalchemy import create_engine, text
 
+from app.core import dispatch
 from app.core.broker import HARD_LIMIT_GRACE_S, embedded_broker_url, is_embedded
 from app.core.db import database
-from app.core.dispatch import DispatchError, send
 
 from .config import WorkerSettings, load_worker_settings
 from .jobstate import redispatch_due, requeue_stale
@@ -92,8 +92,8 @@ def reap_once(settings: WorkerSettings | None = None) -> ReapReport:
     for items, done in ((requeue, report.requeued), (due, report.redispatched)):
         for r in items:
             try:
-                send(r.job_id, r.kind, r.time_limit_s)
-            except DispatchError as exc:  # stays queued: the next scans retry
+                dispatch.send(r.job_id, r.kind, r.time_limit_s)
+            except dispatch.DispatchError as exc:  # stays queued: the next scans retry
                 log.warning("reaper: %s", exc)
                 continue
             done.append(r.job_id)

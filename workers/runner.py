@@ -33,8 +33,8 @@ from typing import Any
 from celery.exceptions import SoftTimeLimitExceeded
 from sqlalchemy import select
 
+from app.core import dispatch
 from app.core.db import database
-from app.core.dispatch import DispatchError, send
 from app.core.kinds import JobStatus
 from app.core.models import Job
 from solvers.errors import InputError
@@ -181,9 +181,9 @@ def _give_back(lease: Lease, job_id: str) -> None:
         lease.release()
         with lease.db.engine.connect() as conn:
             kind, time_limit_s = conn.execute(select(Job.kind, Job.time_limit_s).where(Job.id == job_id)).one()
-        send(job_id, kind, time_limit_s)
+        dispatch.send(job_id, kind, time_limit_s)
         log.warning("job %s given back on shutdown (attempt %d not counted)", job_id, lease.attempt)
     except (JobCancelled, LeaseLost):
         pass
-    except DispatchError as exc:  # queued; a reaper re-sends it
+    except dispatch.DispatchError as exc:  # queued; a reaper re-sends it
         log.warning("job %s given back but not re-sent: %s", job_id, exc)

@@ -15,12 +15,12 @@ import logging
 import math
 from typing import Any
 
+import solvers.squat
 from app.core.canal import canal_for_solver
 from app.core.db import database
 from app.core.models import Job
 from app.core.vessels import api_field, load_job_vessel
 from solvers.errors import InputError
-from solvers.squat import run_squat_study
 
 from .plot_data import save_rows, squat_panel_rows, wetted_panels
 from .runner import JobContext, JobFailure
@@ -64,7 +64,7 @@ def run(ctx: JobContext) -> dict[str, Any]:
     offsets_m = kwargs["offsets_m"]
     ctx.progress(0, len(offsets_m))
     try:  # panels for the pressure figure (free-surface and lifting studies give none: no pressure figure)
-        answer = run_squat_study(**kwargs, progress=ctx.progress, include_panels=True)
+        answer = solvers.squat.run_squat_study(**kwargs, progress=ctx.progress, include_panels=True)
     except InputError as exc:  # name the field as the request does (offsets_m.2, speeds_m_s.0)
         raise InputError(api_field(exc.field), exc.rule) from exc
     results = answer.get("results")

@@ -16,7 +16,6 @@ from fastapi import APIRouter, Request
 from sqlalchemy import text
 
 from ..core.census import census
-from ..core.dispatch import broker_ok as check
 from ..problems import Problem, responses
 
 log = logging.getLogger("fairway.api")
@@ -54,6 +53,7 @@ def broker_ok() -> bool:
         if _broker_last is not None and _broker_last[0] >= arrived:
             return _broker_last[1]
         began = time.monotonic()
+        from ..core.dispatch import broker_ok as check  # noqa: PLC0415 late-bound: resolved per call so tests can swap app.core.dispatch in sys.modules (tests/service/_api_support.py)
 
         try:
             ok = bool(check())

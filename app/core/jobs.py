@@ -44,7 +44,6 @@ from typing import TYPE_CHECKING, Any, cast
 from sqlalchemy import CursorResult, select, update
 from sqlalchemy.orm import Session
 
-from app.core.dispatch import enqueue_job, revoke_job
 from solvers.errors import InputError
 
 from . import vessels
@@ -126,6 +125,8 @@ def new_squat_job(
 
 def enqueue(jobs: list[Job]) -> None:
     """Hand committed jobs to the workers. Failures leave them queued (the reaper retries)."""
+    from app.core.dispatch import enqueue_job  # noqa: PLC0415 late-bound: resolved per call so tests can swap app.core.dispatch in sys.modules (tests/service/_api_support.py)
+
     for job in jobs:
         try:
             enqueue_job(job.id, job.kind, job.time_limit_s)
@@ -216,6 +217,8 @@ def cancel_job(session: Session, org_id: str, job_id: str) -> Job:
     if res.rowcount == 0 and job.status in TERMINAL_STATUSES and job.status != JobStatus.CANCELLED:
         raise Conflict(f"job {job.id} already {job.status}; it cannot be cancelled", code="job-finished")
     if res.rowcount:
+        from app.core.dispatch import revoke_job  # noqa: PLC0415 late-bound: resolved per call so tests can swap app.core.dispatch in sys.modules (tests/service/_api_support.py)
+
         try:
             revoke_job(job.id)
         except Exception:  # broker down: the cancel stands, the worker sees the cancelled status
