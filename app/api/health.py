@@ -15,6 +15,7 @@ import time
 from fastapi import APIRouter, Request
 from sqlalchemy import text
 
+from ..core.census import census
 from ..problems import Problem, responses
 
 log = logging.getLogger("fairway.api")
@@ -52,7 +53,7 @@ def broker_ok() -> bool:
         if _broker_last is not None and _broker_last[0] >= arrived:
             return _broker_last[1]
         began = time.monotonic()
-        from ..core.dispatch import broker_ok as check
+        from ..core.dispatch import broker_ok as check  # noqa: PLC0415 late-bound: resolved per call so tests can swap app.core.dispatch in sys.modules (tests/service/_api_support.py)
 
         try:
             ok = bool(check())
@@ -66,8 +67,6 @@ def broker_ok() -> bool:
 def workers_census(request: Request, conn=None):
     """The live worker processes of this service's queue (``app.core.census.census``; on ``conn``,
     a request's own connection, when given)."""
-    from ..core.census import census
-
     settings = request.app.state.settings
     return census(request.app.state.db, settings.queue, settings.heartbeat_timeout_s, conn)
 

@@ -1,7 +1,7 @@
 """The read side every job kind shares: ``GET {prefix}/{id}`` and ``GET {prefix}`` (filtered, keyset pages)."""
 from __future__ import annotations
 
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from typing import Annotated
 
 from fastapi import APIRouter, Depends, Query, Request
@@ -10,6 +10,7 @@ from sqlalchemy import and_
 from sqlalchemy.orm import Session, joinedload
 from starlette.concurrency import run_in_threadpool
 
+from .. import idempotency
 from ..auth import api_key_header, authenticate, authenticate_with
 from ..core import jobs
 from ..core.kinds import KINDS, JobKind, JobStatus
@@ -18,6 +19,7 @@ from ..problems import responses, validation_problem
 from ..schemas.common import JobOut, JobPage
 from ..schemas.common import JobStatus as StatusFilter
 from .deps import page_size
+from .health import workers_census
 
 
 def _iso_8601(value):
@@ -41,7 +43,7 @@ def _aware(value: datetime | None, field: str) -> datetime | None:
     if value.tzinfo is None:
         raise validation_problem(field, "must carry a time zone (e.g. 2026-01-31T12:00:00Z)")
     try:  # the columns hold UTC: an offset that pushes the instant past year 1 or 9999 cannot be compared
-        return value.astimezone(timezone.utc)
+        return value.astimezone(UTC)
     except OverflowError:
         raise validation_problem(field, "must lie between 0001-01-01 and 9999-12-31 in UTC") from None
 
@@ -51,8 +53,6 @@ def accept_job(session: Session, org_id, key: str | None, method_path: tuple[str
     """The write side every job kind shares: replay an Idempotency-Key's first
     answer, or create the job (``create()`` returns the committed-to-be row),
     record the 202 answer with its Location, and enqueue it once committed."""
-    from .. import idempotency
-
     req_hash = idempotency.request_hash(*method_path, payload)
     replay = idempotency.lookup(session, org_id, key, req_hash)
     if replay is not None:
@@ -73,8 +73,6 @@ def note_waiting(request: Request, outs: list[dict], session: Session) -> list[d
     request's read session, only when a job is queued): 'warming up' or 'no worker running'."""
     queued = [o for o in outs if o["status"] == JobStatus.QUEUED]
     if queued:
-        from .health import workers_census
-
         status = workers_census(request, session.connection()).status
         stage = {"warming up": "warming up", "degraded": "no worker running"}.get(status)
         for o in queued:
@@ -108,10 +106,12 @@ def add_job_views(router: APIRouter, kind: JobKind) -> None:
     async def list_(
         request: Request,
         status: StatusFilter | None = Query(default=None),
-        vessel: str | None = Query(default=None, max_length=200, description="Catalogue name or vessel id as submitted"),
+        vessel: str | None = Query(default=None, max_length=200,
+                                   description="Catalogue name or vessel id as submitted"),
         created_after: Annotated[IsoDateTime, Query(description="ISO 8601 with time zone")] = None,
         created_before: Annotated[IsoDateTime, Query(description="ISO 8601 with time zone")] = None,
-        page_token: str | None = Query(default=None, max_length=500, description="next_page_token of the previous page"),
+        page_token: str | None = Query(default=None, max_length=500,
+                                       description="next_page_token of the previous page"),
         size: int = Depends(page_size),
         key: str | None = Depends(api_key_header),
     ):

@@ -29,6 +29,9 @@ import json
 import math
 import time
 
+from app.cli import CLIError
+from app.cli.progress import ProgressBar
+
 METHODS = ("double_body", "free_surface", "lifting")
 #: (solver key, type, help) of the ``--free-surface-*`` options (``solvers.squat.shallow_water.ShallowWaterGrid``)
 FREE_SURFACE_OPTIONS = (
@@ -56,8 +59,10 @@ def register(subparsers) -> None:
     p.add_argument("--speeds-m-s", default=None, metavar="U1,U2,...",
                    help="comma-separated speeds, m/s: sinkage, trim, corners and keel clearance at each (same solve)")
     p.add_argument("--gm-m", type=float, default=None, help="metacentric height, m (default: the vessel's)")
-    p.add_argument("--required-ukc-m", type=float, default=None, help="minimum keel clearance, m: adds the allowable speed")
-    p.add_argument("--mesh", choices=("coarse", "medium", "fine"), default="medium", help="panel density (default medium)")
+    p.add_argument("--required-ukc-m", type=float, default=None,
+                   help="minimum keel clearance, m: adds the allowable speed")
+    p.add_argument("--mesh", choices=("coarse", "medium", "fine"), default="medium",
+                   help="panel density (default medium)")
     p.add_argument("--allowable-curve", type=int, default=None, metavar="N",
                    help="with --required-ukc-m: allowable speed on N offsets from the centre line to the wall "
                         "clearance limit (hull side >= B/4 from the wall; replaces --offsets-m)")
@@ -83,8 +88,6 @@ def free_surface_from_args(args) -> dict | None:
 
 
 def canal_from_args(args) -> dict:
-    from app.cli import CLIError
-
     if args.canal_section is not None:
         if args.canal_width_m is not None or args.depth_m is not None:
             raise CLIError("give --canal-section or --canal-width-m/--depth-m, not both")
@@ -107,8 +110,6 @@ def canal_from_args(args) -> dict:
 
 
 def _numbers(text: str, option: str) -> list[float]:
-    from app.cli import CLIError
-
     try:
         return [float(t) for t in text.split(",") if t.strip()]
     except ValueError:
@@ -116,7 +117,7 @@ def _numbers(text: str, option: str) -> list[float]:
 
 
 def _run(args) -> int:
-    from solvers.squat import run_squat_study
+    from solvers.squat import run_squat_study  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
     canal = canal_from_args(args)
     offsets = _numbers(args.offsets_m, "--offsets-m")
@@ -128,15 +129,12 @@ def _run(args) -> int:
     def progress(done, total):  # after each offset; a bar with time left for runs of several offsets
         if total > 1:
             if total not in bars:
-                from app.cli.progress import ProgressBar
-
                 bars[total] = ProgressBar(total)
                 bars[total].t0 = t_start  # the first offset's time (mesh, compilation) counts
             bars[total].show(done, f"squat: offset {done}/{total}")
 
     if args.allowable_curve is not None:
-        from app.cli import CLIError
-        from solvers.squat import allowable_speed_curve
+        from solvers.squat import allowable_speed_curve  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
         if args.required_ukc_m is None:
             raise CLIError("--allowable-curve needs --required-ukc-m")
@@ -165,7 +163,8 @@ def _run(args) -> int:
               f"{out['n_wake_panels']} panels in {out['n_wake_strips']} strips over {out['wake_length_m']:.4g} m; "
               "cf: cross-flow drag (apart from the potential F2, F6, Y', N'), tot: their sum")
     cols = [("offset_m", "y [m]", 1, "8.1f"), ("F2_N", "F2 [kN]", 1e-3, "9.3f"), ("F3_N", "F3 [MN]", 1e-6, "8.4f"),
-            ("F4_Nm", "F4 [MNm]", 1e-6, "9.4f"), ("F5_Nm", "F5 [MNm]", 1e-6, "9.3f"), ("F6_Nm", "F6 [MNm]", 1e-6, "9.3f"),
+            ("F4_Nm", "F4 [MNm]", 1e-6, "9.4f"), ("F5_Nm", "F5 [MNm]", 1e-6, "9.3f"),
+            ("F6_Nm", "F6 [MNm]", 1e-6, "9.3f"),
             ("sinkage_m", "s [mm]", 1e3, "8.2f"), ("trim_rad", "t [urad]", 1e6, "9.2f"),
             ("heel_rad", "phi[urad]", 1e6, "9.2f"), ("sinkage_max_m", "smax[mm]", 1e3, "9.2f"),
             ("keel_clearance_m", "K [m]", 1, "7.3f"), ("shallow_water_factor", "Tuck f", 1, "7.4f")]

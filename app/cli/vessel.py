@@ -14,6 +14,8 @@ from __future__ import annotations
 import json
 import sys
 
+from solvers.constants import RHO_SEA_WATER_KG_M3
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("vessel", help="inspect vessels: particulars, hydrostatics, panel meshes")
@@ -25,7 +27,8 @@ def register(subparsers) -> None:
     sh.add_argument("vessel", metavar="NAME|FILE", help="catalogue name or vessel JSON file")
     sh.add_argument("--draft-m", type=float, default=None, help="midship draught, m (default: design draught)")
     sh.add_argument("--kg-m", type=float, default=None, help="centre of gravity above keel, m (overrides the file)")
-    sh.add_argument("--mesh", choices=("coarse", "medium", "fine"), default="medium", help="panel density (default medium)")
+    sh.add_argument("--mesh", choices=("coarse", "medium", "fine"), default="medium",
+                    help="panel density (default medium)")
     sh.add_argument("--export-mesh", default=None, metavar="FILE", help="write the wetted panel mesh (.stl or .gdf)")
     sh.add_argument("--json", action="store_true", help="print one JSON object")
     sh.set_defaults(func=_show)
@@ -33,7 +36,7 @@ def register(subparsers) -> None:
 
 
 def _list(args) -> int:
-    from solvers.hull.vessel import CATALOGUE_DIR, catalogue_names
+    from solvers.hull.vessel import CATALOGUE_DIR, catalogue_names  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
     rows = []
     for name in catalogue_names():
@@ -55,13 +58,12 @@ def _list(args) -> int:
 
 def vessel_summary(vessel_ref, draft_m=None, kg_m=None, mesh="medium", export_mesh=None) -> dict:
     """The ``vessel show`` answer as a dict (also used by tests)."""
-    import numpy as np
+    import numpy as np  # noqa: PLC0415 heavy (numpy): kept out of `fairway --help`, which imports every command module
 
-    from solvers.constants import RHO_SEA_WATER_KG_M3
-    from solvers.hull.formats import write_mesh
-    from solvers.hull.hydrostatics import hydrostatics
-    from solvers.hull.panelling import MESH_DENSITIES, panel_wetted_hull
-    from solvers.hull.vessel import load_vessel
+    from solvers.hull.formats import write_mesh  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
+    from solvers.hull.hydrostatics import hydrostatics  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
+    from solvers.hull.panelling import MESH_DENSITIES, panel_wetted_hull  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
+    from solvers.hull.vessel import load_vessel  # noqa: PLC0415 heavy (numba, numpy, scipy): kept out of `fairway --help`, which imports every command module
 
     v = load_vessel(vessel_ref)
     t = v.draft_m if draft_m is None else draft_m
