@@ -12,10 +12,11 @@ before anything is stored and answers 422 naming the field in dotted form
 (``solvers.squat.study.prepare``, no panelling: 100 legs in 0.03 s) on each
 leg at the highest tide level of its lattice: a leg refused there (the depth
 Froude number at or above the double body's limit, the hull outside the
-section) is refused at every level, which would fail the job, so it is a 422
-on ``route.i.speed_m_s`` (or the leg's field) now. What only the solve finds
-(the section's Schijf speed limit, the free-surface method's refusals) still
-fails the job. The stored request is the definition as submitted
+section, a speed at or above the section's speed limit from Schijf's critical
+speed, which needs the hull's midship area: tens of ms a leg) is refused at
+every level, which would fail the job, so it is a 422 on
+``route.i.speed_m_s`` (or the leg's field) now. What only the solve finds
+(the free-surface method's refusals) still fails the job. The stored request is the definition as submitted
 with ``vessel_ref`` (``{"catalogue": name}`` or ``{"id": id}``, hidden from
 answers).
 
@@ -51,6 +52,8 @@ from sqlalchemy.orm import Session
 
 from solvers.errors import InputError
 from solvers.hull.vessel import load_vessel
+from solvers.squat.free_surface import section_limits
+from solvers.squat.speeds import check_below_limit
 from solvers.squat.study import prepare
 from solvers.transit import load_transit
 from solvers.transit.plan import LEVEL_MARGIN_M, MAX_RESOLVES
@@ -120,10 +123,13 @@ def check_legs_squat(transit) -> None:
                                   f"({leg.charted_depth_m + top:.3f} m) leaves less than {DRY_MARGIN_M:g} m under the "
                                   f"deepest draught {tmax:g} m")
         try:
-            prepare(v, canal_at_level(leg.canal, top), [leg.offset_m], leg.speed_m_s, transit.gm_m, None,
-                    transit.squat.mesh, transit.squat.method)
+            v_leg, canal, _, ship, _ = prepare(v, canal_at_level(leg.canal, top), [leg.offset_m], leg.speed_m_s,
+                                               transit.gm_m, None, transit.squat.mesh, transit.squat.method)
+            # the section's Schijf limit is highest at the highest water: refused there, refused at every level
+            check_below_limit([leg.speed_m_s], *section_limits(v_leg.hull.mesh, ship, canal))
         except InputError as exc:
-            sub = {"speed_m_s": "speed_m_s", "offsets_m[0]": "offset_m"}.get(exc.field, exc.field)
+            sub = {"speed_m_s": "speed_m_s", "speeds_m_s[0]": "speed_m_s", "offsets_m[0]": "offset_m"}.get(
+                exc.field, exc.field)
             raise InputError(f"{p}.{sub}",
                              f"leg {leg.name!r} at the highest tide level ({top:g} m): {exc.rule}") from None
 

@@ -67,6 +67,8 @@ BAD = [
     (with_leg(0, speed_m_s=0), "route.0.speed_m_s"),
     # 12 m/s in 18.8 + 2.9 m of water: F_nh 0.82, refused by the squat solver at every tide level
     (with_leg(1, speed_m_s=12.0), "route.1.speed_m_s"),
+    # 6 m/s in a 150 m wide canal 18.8 + 2.9 m deep: above 0.9 x Schijf's critical speed even at the top level
+    (with_leg(1, speed_m_s=6.0, canal={"width_m": 150.0, "depth_m": 18.8}), "route.1.speed_m_s"),
     (with_leg(0, offset_m=290.0), "route.0.offset_m"),  # the hull side into the wall
     (with_leg(0, waves={"hs_m": 8.0, "tp_s": 5.0, "heading_deg": 180}), "route.0.waves.hs_m"),  # breaking
     (with_leg(0, colour="red"), "route.0.colour"),
@@ -94,6 +96,14 @@ def test_a_leg_the_squat_solver_refuses_at_every_tide_is_422_before_queueing(svc
     r = assert_problem(post(svc, with_leg(1, speed_m_s=12.0)), 422, "route.1.speed_m_s")
     rule = r["errors"][0]["rule"]
     assert "leg 'b' at the highest tide level (5 m)" in rule and "depth Froude number" in rule, rule
+    assert svc.dispatch.enqueued == [] and _count(svc, Job) == 0
+
+
+def test_a_leg_above_the_sections_speed_limit_at_every_tide_is_422_before_queueing(svc):
+    r = assert_problem(post(svc, with_leg(1, speed_m_s=6.0, canal={"width_m": 150.0, "depth_m": 18.8})), 422,
+                       "route.1.speed_m_s")
+    rule = r["errors"][0]["rule"]
+    assert "leg 'b' at the highest tide level (5 m)" in rule and "critical (Schijf) speed" in rule, rule
     assert svc.dispatch.enqueued == [] and _count(svc, Job) == 0
 
 
