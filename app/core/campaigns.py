@@ -35,6 +35,7 @@ from solvers.seakeeping.campaign import load_campaign
 from . import vessels
 from .bounds import check_json_values
 from .errors import Conflict
+from .jobs import add_queued
 from .kinds import KINDS, JobKind, JobStatus
 from .models import CampaignCell, Job
 from .pagination import decode_index_token, encode_index_token
@@ -117,11 +118,8 @@ def new_campaign_job(session: Session, org_id: str, body: dict[str, Any], settin
     stored = campaign.to_dict()
     stored["vessel"] = vessel
     stored["vessel_ref"] = ref
-    job = Job.queued(org_id, KIND, stored, campaign.n_realisations, settings.job_max_attempts,
-                     campaign_time_limit_s(campaign, settings))
-    session.add(job)
-    session.flush()
-    return job
+    return add_queued(session, org_id, KIND, stored, campaign.n_realisations, settings,
+                      campaign_time_limit_s(campaign, settings))
 
 
 def _require_succeeded(job: Job) -> None:

@@ -116,8 +116,14 @@ def new_squat_job(
     check_squat_request(session, org_id, ref, body, settings, prefix)
     request = body.model_dump(mode="json")
     request["vessel_ref"] = ref
-    job = Job.queued(org_id, KIND, request, len(body.offsets_m), settings.job_max_attempts,
-                     squat_time_limit_s(body, settings))
+    return add_queued(session, org_id, KIND, request, len(body.offsets_m), settings,
+                      squat_time_limit_s(body, settings))
+
+
+def add_queued(session: Session, org_id: str, kind: JobKind, request: dict[str, Any], progress_total: int,
+               settings: Settings, time_limit_s: int) -> Job:
+    """A new queued job of ``kind`` added to ``session`` and flushed (its id assigned), not committed."""
+    job = Job.queued(org_id, kind, request, progress_total, settings.job_max_attempts, time_limit_s)
     session.add(job)
     session.flush()
     return job

@@ -63,7 +63,7 @@ from . import vessels
 from .bounds import check_json_values
 from .campaigns import campaign_source
 from .errors import Conflict
-from .jobs import DEFAULT_GRID_CELLS, FEEDBACK_SOLVES, MESH_WORK
+from .jobs import DEFAULT_GRID_CELLS, FEEDBACK_SOLVES, MESH_WORK, add_queued
 from .kinds import KINDS, JobKind, JobStatus
 from .models import Job, TransitDeparture
 from .pagination import decode_index_token, encode_index_token
@@ -187,11 +187,8 @@ def new_transit_job(session: Session, org_id: str, body: dict[str, Any], setting
             f"{MAX_SQUAT_SOLVES} allowed: a coarser tide_step_m, fewer legs or a shorter window"))
     stored = dict(body)
     stored["vessel_ref"] = ref
-    job = Job.queued(org_id, KIND, stored, len(transit.legs), settings.job_max_attempts,
-                     transit_time_limit_s(transit, settings))
-    session.add(job)
-    session.flush()
-    return job
+    return add_queued(session, org_id, KIND, stored, len(transit.legs), settings,
+                      transit_time_limit_s(transit, settings))
 
 
 # ------------------------------------------------------------------ reading back
