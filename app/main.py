@@ -14,8 +14,7 @@ from fastapi.middleware.cors import CORSMiddleware
 from fastapi.openapi.utils import get_openapi
 from fastapi_offline import FastAPIOffline
 
-from . import dashboard, problems
-from .api import batches, downloads, health, jobs, plots, seakeeping, squat_studies, transit_plans, vessels
+from . import problems
 from .core import upload_check
 from .core.db import database
 from .core.settings import Settings, load_settings
@@ -62,6 +61,23 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     upload_check.warm()  # the mesh-checking child process starts now, not at the first upload
 
     problems.install(app)
+
+    # Imported here, not at the top: `fairway serve` imports this module for create_app before its
+    # uvicorn API processes start, and with the routers (solvers, matplotlib) loaded in that
+    # supervisor a respawned API process and multiprocessing's resource tracker outlived
+    # `fairway serve --api-processes 2` (tests/hardening/test_api_processes.py).
+    from . import dashboard  # noqa: PLC0415 see above
+    from .api import (  # noqa: PLC0415 see above
+        batches,
+        downloads,
+        health,
+        jobs,
+        plots,
+        seakeeping,
+        squat_studies,
+        transit_plans,
+        vessels,
+    )
 
     for module in (health, vessels, squat_studies, plots, downloads, seakeeping, transit_plans, batches, jobs):
         app.include_router(module.router)
