@@ -33,7 +33,6 @@ from solvers.errors import InputError
 from solvers.seakeeping.campaign import load_campaign
 
 from . import vessels
-from .bounds import check_json_values
 from .errors import Conflict
 from .jobs import add_queued
 from .kinds import KINDS, JobKind, JobStatus
@@ -102,21 +101,13 @@ def new_campaign_job(session: Session, org_id: str, body: dict[str, Any], settin
     """A queued campaign job (added to the session, not committed). Raises 422 problems naming the field
     (``prefix`` + the request's dotted field, e.g. ``sea_states.1.hs_m``); a campaign over the budget is a
     422 whose rule gives the figure and the limit."""
-    if not isinstance(body, dict):
-        raise InputError(prefix.rstrip(".") or "body", "must be a JSON object (a campaign definition)")
-    check_json_values(body, prefix.rstrip("."))
-    vessel = body.get("vessel")
-    if vessel is None:
-        raise InputError(f"{prefix}vessel", "is required")
-    if not isinstance(vessel, str) or not vessel.strip():
-        raise InputError(f"{prefix}vessel", "must be a catalogue name or one of your vessel ids")
-    ref = vessels.resolve_ref(session, org_id, vessel, field=f"{prefix}vessel")
+    ref = vessels.definition_vessel_ref(session, org_id, body, "a campaign definition", prefix)
     try:
         campaign = load_request(session, org_id, {**body, "vessel_ref": ref}, settings)
     except InputError as exc:
         raise InputError(prefix + vessels.api_field(exc.field), exc.rule) from None
     stored = campaign.to_dict()
-    stored["vessel"] = vessel
+    stored["vessel"] = body["vessel"]
     stored["vessel_ref"] = ref
     return add_queued(session, org_id, KIND, stored, campaign.n_realisations, settings,
                       campaign_time_limit_s(campaign, settings))

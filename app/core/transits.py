@@ -60,7 +60,6 @@ from solvers.transit.plan import LEVEL_MARGIN_M, MAX_RESOLVES
 from solvers.transit.squat_grid import DRY_MARGIN_M, canal_at_level, lattice
 
 from . import vessels
-from .bounds import check_json_values
 from .campaigns import campaign_source
 from .errors import Conflict
 from .jobs import DEFAULT_GRID_CELLS, FEEDBACK_SOLVES, MESH_WORK, add_queued
@@ -165,15 +164,7 @@ def new_transit_job(session: Session, org_id: str, body: dict[str, Any], setting
                     prefix: str = "") -> Job:
     """A queued transit-plan job (added to the session, not committed). Raises 422 problems naming the
     field (``prefix`` + the definition's dotted field, e.g. ``route.0.length_m``)."""
-    if not isinstance(body, dict):
-        raise InputError(prefix.rstrip(".") or "body", "must be a JSON object (a transit definition)")
-    check_json_values(body, prefix.rstrip("."))
-    vessel = body.get("vessel")
-    if vessel is None:
-        raise InputError(f"{prefix}vessel", "is required")
-    if not isinstance(vessel, str) or not vessel.strip():
-        raise InputError(f"{prefix}vessel", "must be a catalogue name or one of your vessel ids")
-    ref = vessels.resolve_ref(session, org_id, vessel, field=f"{prefix}vessel")
+    ref = vessels.definition_vessel_ref(session, org_id, body, "a transit definition", prefix)
     try:
         transit = load_request(session, org_id, {**body, "vessel_ref": ref}, settings)
         check_legs_squat(transit)

@@ -322,6 +322,21 @@ def resolve_ref(session: Session, org_id: str, ref: str, *, field: str = "vessel
     raise InputError(field, f"{ref!r} is neither a catalogue vessel nor one of your vessel ids")
 
 
+def definition_vessel_ref(session: Session, org_id: str, body: Any, what: str, prefix: str = "") -> dict[str, str]:
+    """The vessel reference of a JSON definition (``what``: e.g. "a campaign definition"), after its
+    shape and bounded values are checked: ``vessel`` a catalogue name or one of ``org_id``'s vessel
+    ids, never a path or an inline definition. InputError naming ``prefix`` + the field."""
+    if not isinstance(body, dict):
+        raise InputError(prefix.rstrip(".") or "body", f"must be a JSON object ({what})")
+    check_json_values(body, prefix.rstrip("."))
+    vessel = body.get("vessel")
+    if vessel is None:
+        raise InputError(f"{prefix}vessel", "is required")
+    if not isinstance(vessel, str) or not vessel.strip():
+        raise InputError(f"{prefix}vessel", "must be a catalogue name or one of your vessel ids")
+    return resolve_ref(session, org_id, vessel, field=f"{prefix}vessel")
+
+
 @functools.lru_cache(maxsize=16)
 def _catalogue_vessel(name: str):
     try:
